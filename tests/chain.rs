@@ -111,6 +111,7 @@ fn a_table_error_above_the_tolerance_is_an_error() {
     let check = ok.table_check.unwrap();
     assert!(check.k_oil_rel_err > 1e-7 && check.k_oil_rel_err < s.chain.table_tolerance);
     s.chain.table_tolerance = 1e-7;
+    s.chain.max_table_nodes_per_side = s.chain.table_nodes_per_side;
     match chain::run(&s, Variant::Isothermal) {
         Err(e @ chain::ChainError::TableTolerance { .. }) => {
             let chain::ChainError::TableTolerance {
@@ -130,6 +131,26 @@ fn a_table_error_above_the_tolerance_is_an_error() {
         }
         other => panic!("expected TableTolerance, got {other:?}"),
     }
+}
+
+/// A table whose check fails is solved again with 2n − 1 nodes per side
+/// (`chain.max_table_nodes_per_side`), and the check of the table that passed says so
+/// (isothermal seed pair: no finer film to try first).
+#[test]
+fn a_table_that_fails_its_check_is_solved_again_with_more_nodes() {
+    let mut s = seed();
+    let coarse = chain::run(&s, Variant::Isothermal).unwrap();
+    let c7 = coarse.table_check.unwrap();
+    assert_eq!((c7.nodes_per_side, c7.film_layers), (7, 0));
+    s.chain.table_tolerance = 0.5 * c7.k_oil_rel_err;
+    let fine = chain::run(&s, Variant::Isothermal).unwrap();
+    let c13 = fine.table_check.unwrap();
+    assert_eq!(c13.nodes_per_side, 13, "{c13:?}");
+    assert!(
+        c13.k_oil_rel_err <= s.chain.table_tolerance,
+        "{c13:?} vs {c7:?}"
+    );
+    assert!(fine.table_solves > coarse.table_solves);
 }
 
 #[test]

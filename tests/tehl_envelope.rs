@@ -109,3 +109,80 @@ fn a_film_hotter_than_the_limit_is_a_runaway() {
     );
     assert!(e.to_string().contains("thermal runaway"), "{e}");
 }
+
+/// The seed pair's lubricant and solids with `overrides`, and a solver without fallbacks
+/// (no finer film, no coarse grid, no continuation) whose temperature iteration may take
+/// `updates` updates: what the direct solve alone does.
+fn direct_solver(overrides: &[&str], updates: usize) -> (Lubricant, LineSolver) {
+    let over: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let f = gearsweep::config::load(std::path::Path::new("sweeps/seed.toml"), &over)
+        .expect("seed sweep")
+        .file;
+    let cfg = TehlConfig {
+        fallback_film_layers: 0,
+        fallback_grid_nodes: 0,
+        continuation: false,
+        max_thermal_updates: updates,
+        fallback_after_updates: updates,
+        ..f.tehl.clone()
+    };
+    (
+        Lubricant::new(&f.lubricant, &f.solids),
+        LineSolver::new(&cfg),
+    )
+}
+
+/// Near the pitch point at 5809 r/min (u_e = 30.1 m/s, SR −0.03) one station of the energy
+/// equation sits at a near-fold of its shear heating; its Newton iteration used to wander
+/// along the near-null direction when no step decreased its residual, and the outer
+/// iteration circled for 157 updates. Staying put there (`station.rs`), it converges within
+/// the 60 updates a first attempt has, on 11 and on 21 layers.
+#[test]
+fn a_station_at_a_near_fold_does_not_stall_the_outer_iteration() {
+    let c = LineContact {
+        load_n_per_m: 521.2867e3,
+        radius_m: 34.63246e-3,
+        u_e: 30.0976,
+        u_s: -0.8399,
+    };
+    for layers in ["tehl.film_layers=11", "tehl.film_layers=21"] {
+        let (lub, mut s) = direct_solver(&[layers], 60);
+        let f = s
+            .solve(&c, &lub, true)
+            .unwrap_or_else(|e| panic!("{layers}: {e}"));
+        assert!(
+            f.thermal_updates <= 60 && f.residual_t_k < 1e-3,
+            "{layers}: {f:?}"
+        );
+        assert!(
+            f.heat.imbalance().abs() < 0.01,
+            "{layers}: heat {:?}",
+            f.heat
+        );
+    }
+}
+
+/// With the limiting shear stress a Hertzian start (its pressure gradient unbounded at
+/// x = ±a) put the limited law far beyond its knee and every direct solve above u_e ≈ 2 m/s
+/// failed at its first Newton steps; started from the film without the limit, pure rolling at
+/// 30 m/s and the seed pair's 50.7 m/s, SR −0.22 contact solve directly.
+#[test]
+fn a_limited_film_starts_from_the_unlimited_one() {
+    let (lub, mut s) = direct_solver(&["lubricant.limiting_shear=true"], 200);
+    for (u_e, u_s, thermal) in [
+        (30.0, 0.0, false),
+        (50.732, -10.971, false),
+        (10.0, 2.0, true),
+    ] {
+        let c = LineContact {
+            load_n_per_m: 536.7e3,
+            radius_m: 31.76e-3,
+            u_e,
+            u_s,
+        };
+        let f = s
+            .solve(&c, &lub, thermal)
+            .unwrap_or_else(|e| panic!("u_e {u_e}, u_s {u_s}: {e}"));
+        assert!(f.h_min_m > 0.0 && f.continuation_steps == 0, "{f:?}");
+    }
+}

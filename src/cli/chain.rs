@@ -286,9 +286,14 @@ fn print_report(
         c.table_solves
     );
     if let Some(t) = &c.table_check {
+        let film = if t.film_layers > 0 {
+            format!(", {} film layers", t.film_layers)
+        } else {
+            String::new()
+        };
         println!(
-            "  table interpolation vs direct solves ({} points): k_oil {:.2e}, ΔT {:.2e} (relative)",
-            t.points, t.k_oil_rel_err, t.dt_flash_rel_err
+            "  table ({} nodes per side{film}) vs direct solves ({} points): k_oil {:.2e}, ΔT {:.2e} (relative)",
+            t.nodes_per_side, t.points, t.k_oil_rel_err, t.dt_flash_rel_err
         );
     }
     println!("  phase  pair  s/mm    w'/(N/mm)  R/mm   u_e    u_s     h_c/μm  p_max/GPa  ΔT/K   k_oil/(N/μm) k_tooth/(N/μm)  μ");

@@ -73,6 +73,20 @@ pub struct ChainConfig {
     /// off-node points (k_oil relative to its value, ΔT relative to the table's largest ΔT);
     /// a larger error stops the chain with `ChainError::TableTolerance` naming the point.
     pub table_tolerance: f64,
+    /// Most film layers of a thermal table (default 41; odd, 3–101; at or below
+    /// `tehl.film_layers`: no refinement). A thermal table whose check fails, or one of whose
+    /// solves fails, is solved again on a finer film, 2L − 1 layers from the L it used (11,
+    /// 21, 41), its fallback film the next finer within this bound: at 30–57 m/s the flash
+    /// temperature changes by up to a factor two between 11 and 21 layers (README, "The TEHL
+    /// chain").
+    pub max_film_layers: usize,
+    /// Most table nodes per side (default 13; 2–33; at or below `table_nodes_per_side`: no
+    /// refinement). A table whose check still fails on the finest film is solved again with
+    /// 2n − 1 nodes per side (the n nodes and those halfway between them in angle), within
+    /// this bound: near the pitch point the flash temperature rises from its rolling value
+    /// over a few per cent of slide-to-roll ratio, which 7 nodes resolve only to 5–8 % at
+    /// 5800–8700 r/min.
+    pub max_table_nodes_per_side: usize,
     /// Gauss–Legendre points along each contact line (per side of the pitch point) for the
     /// film stiffness and friction integrals (default 6; 1–32), chosen by convergence.
     pub line_points: usize,
@@ -102,6 +116,8 @@ impl Default for ChainConfig {
             table_nodes_per_side: 7,
             table_load_nodes: 3,
             table_tolerance: 0.05,
+            max_film_layers: 41,
+            max_table_nodes_per_side: 13,
             line_points: 6,
             friction_order: 5,
             speed: ChainSpeed::Sweep,
@@ -126,6 +142,19 @@ impl ChainConfig {
             33,
         )?;
         ranged("chain.table_load_nodes", self.table_load_nodes, 1, 9)?;
+        ranged("chain.max_film_layers", self.max_film_layers, 3, 101)?;
+        ranged(
+            "chain.max_table_nodes_per_side",
+            self.max_table_nodes_per_side,
+            2,
+            33,
+        )?;
+        if self.max_film_layers.is_multiple_of(2) {
+            return Err(Invalid::new(
+                "chain.max_film_layers",
+                format!("must be odd, got {}", self.max_film_layers),
+            ));
+        }
         check_range(
             "chain.table_tolerance",
             self.table_tolerance,

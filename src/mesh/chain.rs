@@ -13,6 +13,12 @@
 //! `no-flash` skips the film and friction: k_T = k_t, no torques. Where the number of pairs
 //! changes the film is also reported on its own (`critical.rs`), with the point-contact
 //! model beside the line model when `chain.contact = "point"`.
+//!
+//! The table is checked against direct solves off its nodes (`chain.table_tolerance`). A
+//! thermal table that fails the check, or one of whose solves fails, is solved again on a
+//! finer film (2L − 1 layers, up to `chain.max_film_layers`): the check, not a speed rule,
+//! decides the film (measured for the seed pair: 11 layers pass up to 4357 r/min; at
+//! 5809–10 170 r/min the tables need 21–41).
 
 use super::critical::{critical_points, CriticalError, CriticalPoint};
 use super::friction::{xu_kahraman, FrictionInputs};
@@ -44,7 +50,8 @@ pub enum ChainError {
     #[error(
         "the TEHL table's interpolation error of {quantity} is {error:.3e} at s = {s_mm:.3} mm, \
          w' = {w_n_per_mm:.1} N/mm (against a direct solve), above chain.table_tolerance = \
-         {tolerance:e}: use more table nodes (chain.table_nodes_per_side, chain.table_load_nodes)"
+         {tolerance:e} (thermal: on the finest film chain.max_film_layers allows): use more \
+         table nodes (chain.table_nodes_per_side, chain.table_load_nodes)"
     )]
     TableTolerance {
         /// `k_oil` (relative to its value) or `ΔT flash` (relative to the table's largest ΔT).
@@ -136,6 +143,11 @@ pub struct TableCheck {
     pub dt_flash_rel_err: f64,
     /// Points checked.
     pub points: usize,
+    /// Film layers of the table that passed (`chain.max_film_layers`; 0: isothermal).
+    pub film_layers: usize,
+    /// Nodes per side of the pitch point of the table that passed
+    /// (`chain.max_table_nodes_per_side`).
+    pub nodes_per_side: usize,
 }
 
 /// The chain over one mesh period: per-phase quantities and fits, in physical units.
@@ -395,7 +407,6 @@ fn with_film(
     loads: &[f64],
 ) -> Result<ChainResult, ChainError> {
     let lubricant = Lubricant::new(&sweep.lubricant, &sweep.solids);
-    let mut solver = LineSolver::new(&sweep.tehl);
     let model = FilmModel {
         gear: g,
         omega1: kinematics::omega_from_rpm(sweep.operating.speed_rpm),
@@ -403,24 +414,8 @@ fn with_film(
         lubricant: &lubricant,
         thermal: variant == Variant::Thermal,
     };
-    let w_lo = loads.iter().copied().fold(f64::INFINITY, f64::min);
-    let w_hi = loads.iter().copied().fold(0.0, f64::max);
+    let (table, check, mut solver) = checked_table(sweep, &model, g, loads)?;
     let c = &sweep.chain;
-    let table = FilmTable::build(
-        &model,
-        &mut solver,
-        g.s_pitch(),
-        c.table_nodes_per_side,
-        (w_lo, w_hi, c.table_load_nodes),
-    )?;
-    let check = check_table(
-        &model,
-        &table,
-        &mut solver,
-        g,
-        (w_lo, w_hi),
-        c.table_tolerance,
-    )?;
     let critical = critical_points(sweep, &model, &mut solver, cycle, loads)?;
     let ev = Evaluator {
         model,
@@ -443,6 +438,78 @@ fn with_film(
     r.t_fp_fit = fourier::fit(&th, &r.t_fp_nm, c.friction_order)?;
     r.t_fg_fit = fourier::fit(&th, &r.t_fg_nm, c.friction_order)?;
     Ok(r)
+}
+
+/// The table and its check, refined while the check or one of a thermal table's solves
+/// fails: first a finer film (thermal, `chain.max_film_layers`), then more nodes per side
+/// (`chain.max_table_nodes_per_side`); also the solver of the table that passed.
+fn checked_table(
+    sweep: &SweepFile,
+    model: &FilmModel,
+    g: &GearPair,
+    loads: &[f64],
+) -> Result<(FilmTable, TableCheck, LineSolver), ChainError> {
+    let w_lo = loads.iter().copied().fold(f64::INFINITY, f64::min);
+    let w_hi = loads.iter().copied().fold(0.0, f64::max);
+    let c = &sweep.chain;
+    let mut tehl = sweep.tehl.clone();
+    let mut per_side = c.table_nodes_per_side;
+    let mut solves = 0;
+    loop {
+        let mut solver = LineSolver::new(&tehl);
+        let outcome = FilmTable::build(
+            model,
+            &mut solver,
+            g.s_pitch(),
+            per_side,
+            (w_lo, w_hi, c.table_load_nodes),
+        )
+        .map_err(ChainError::from)
+        .and_then(|table| {
+            let tol = c.table_tolerance;
+            check_table(model, &table, &mut solver, g, (w_lo, w_hi), tol).map(|ch| (table, ch))
+        });
+        let e = match outcome {
+            Ok((mut table, check)) => {
+                table.solves += solves;
+                let check = TableCheck {
+                    film_layers: if model.thermal { solver.layers() } else { 0 },
+                    nodes_per_side: per_side,
+                    ..check
+                };
+                return Ok((table, check, solver));
+            }
+            Err(e) => e,
+        };
+        let used = solver.layers().max(tehl.film_layers);
+        let tolerance = matches!(e, ChainError::TableTolerance { .. });
+        if tolerance {
+            solves += 2 * per_side * c.table_load_nodes + CHECK_POINTS.len();
+        }
+        if model.thermal && used < c.max_film_layers && refinable(&e) {
+            let layers = (2 * used - 1).min(c.max_film_layers);
+            let fallback = (2 * layers - 1).min(c.max_film_layers);
+            tehl.film_layers = layers;
+            tehl.fallback_film_layers = if fallback > layers { fallback } else { 0 };
+        } else if tolerance && per_side < c.max_table_nodes_per_side {
+            per_side = (2 * per_side - 1).min(c.max_table_nodes_per_side);
+        } else {
+            return Err(e);
+        }
+    }
+}
+
+/// Whether a finer film may cure a failed table: a solve that failed numerically or the
+/// table check.
+fn refinable(e: &ChainError) -> bool {
+    match e {
+        ChainError::TableTolerance { .. } => true,
+        ChainError::Tehl(t) => {
+            t.tehl.retry_by_continuation()
+                || matches!(*t.tehl, crate::tehl::TehlError::ContinuationFailed { .. })
+        }
+        _ => false,
+    }
 }
 
 /// All pairs in contact at phase sample `j`.
@@ -501,7 +568,8 @@ fn path_profile(ev: &Evaluator, w: f64) -> Vec<PathPoint> {
 /// 0.933, 1) and of the load range (between the default 3 load nodes), as (s, w) pairs.
 const CHECK_POINTS: [(f64, f64); 4] = [(0.15, 0.27), (0.37, 0.27), (0.85, 0.27), (0.63, 0.71)];
 
-/// Direct solves at [`CHECK_POINTS`] on each side of the pitch point (8 points) against the
+/// Direct solves at [`CHECK_POINTS`] on each side of the pitch point (8 points; warm-started,
+/// a failed warm start is retried from Hertz by the solver) against the
 /// interpolated table; the largest errors, or [`ChainError::TableTolerance`] at the first
 /// point whose error exceeds `tolerance`.
 fn check_table(
@@ -523,11 +591,13 @@ fn check_table(
         k_oil_rel_err: 0.0,
         dt_flash_rel_err: 0.0,
         points: 0,
+        film_layers: 0,
+        nodes_per_side: 0,
     };
     for (lo, hi) in [(0.0, sp), (sp, g.g_alpha)] {
         for (fs, fw) in CHECK_POINTS {
             let (s, w) = (lo + fs * (hi - lo), w_lo + fw * (w_hi - w_lo));
-            let direct = model.solve(solver, s, w, false)?;
+            let direct = model.solve(solver, s, w, true)?;
             let interp = table.at(s, w);
             let k_err =
                 ((interp.k_oil_n_per_m2 - direct.k_oil_n_per_m2) / direct.k_oil_n_per_m2).abs();

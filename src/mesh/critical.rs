@@ -131,7 +131,7 @@ pub fn critical_points(
         let pairs = [pairs_at(cycle, prev), pairs_at(cycle, j)];
         let w = loads[prev].max(loads[j]);
         let k = kinematics::at(model.gear, s, model.omega1, model.curvature);
-        let line = model.solve(solver, s, w, false)?;
+        let line = model.solve(solver, s, w, true)?;
         let mut cp = CriticalPoint {
             pairs,
             phase: cycle.phase[j],

@@ -161,6 +161,17 @@ impl FilmModel<'_> {
     }
 }
 
+/// The load index of the `step`-th solve of table row `row` (one node in s): the loads in
+/// turn, up and down on alternate rows, so that each solve is warm-started from a neighbour
+/// in one coordinate (the second side starts at the pitch point where the first ended).
+fn snake(row: usize, step: usize, n_loads: usize) -> usize {
+    if row.is_multiple_of(2) {
+        step
+    } else {
+        n_loads - 1 - step
+    }
+}
+
 /// TEHL solutions tabulated over (s, w′).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FilmTable {
@@ -172,7 +183,10 @@ pub struct FilmTable {
 
 impl FilmTable {
     /// Solve the table: `per_side` nodes on each side of the pitch point `s_pitch` over the
-    /// path [0, g_α], `n_loads` loads over [w_lo, w_hi]. If some solves needed the solver's
+    /// path [0, g_α], `n_loads` loads over [w_lo, w_hi], each solve warm-started from the one
+    /// before ([`snake`] order; only the first starts from Hertz: measured, with the limiting
+    /// shear stress at 5809 r/min the pitch point fails from Hertz and converges from its
+    /// neighbour). If some solves needed the solver's
     /// finer-film fallback (`tehl.fallback_film_layers`), the table is solved again with the
     /// finer film throughout and `solver` replaced by a solver of that film, so that the
     /// table (and the checks against it) is one discretisation: interpolating across a change
@@ -234,18 +248,21 @@ impl FilmTable {
         let mut sides = Vec::new();
         let mut solves = 0;
         let mut layers = (usize::MAX, 0);
+        let mut row = 0;
         for (lo, hi) in pieces {
             let s = Chebyshev::new(lo, hi, per_side);
             let mut values = vec![0.0; per_side * n_loads * FIELDS];
-            for (iw, &w) in loads.nodes.iter().enumerate() {
-                for (is, &sv) in s.nodes.iter().enumerate() {
-                    let p = model.solve(solver, sv, w, is > 0)?;
+            for (is, &sv) in s.nodes.iter().enumerate() {
+                for step in 0..n_loads {
+                    let iw = snake(row, step, n_loads);
+                    let p = model.solve(solver, sv, loads.nodes[iw], solves > 0)?;
                     let used = solver.layers();
                     layers = (layers.0.min(used), layers.1.max(used));
                     solves += 1;
                     let at = (is * n_loads + iw) * FIELDS;
                     values[at..at + FIELDS].copy_from_slice(&p.fields());
                 }
+                row += 1;
             }
             sides.push(Side { s, lo, hi, values });
         }

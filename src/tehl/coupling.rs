@@ -17,6 +17,9 @@
 //! only circles (measured: w′ = 100 N/mm, R = 20 mm, u_e = 50 m/s stalls at β = 1 and 0.5,
 //! converges at 0.2).
 //!
+//! Set `TEHL_TRACE` in the environment to trace each update on stderr (largest change and
+//! where, hottest film, Newton iterations).
+//!
 //! Failures are told apart:
 //! - an accelerated iterate hotter than `max_temperature_k` whose plain map G(T) is not is an
 //!   overshoot of the acceleration: the plain step is taken and the history dropped;
@@ -24,6 +27,8 @@
 //!   the last [`RISING_UPDATES`] updates is a physical runaway ([`TehlError::ThermalRunaway`]:
 //!   the film heats faster than it can conduct and convect the heat away at any temperature
 //!   the viscosity law covers — a Newtonian film sheared at GPa pressure does this);
+//! - a field that settles with its heat budget off by more than [`HEAT_BUDGET_TOLERANCE`]
+//!   is a divergence too (a station of the energy equation without a root);
 //! - anything else that does not settle — G(T) over the limit after a non-monotone history,
 //!   no new smallest temperature change for `thermal_stall_updates` updates (or the
 //!   smallest change not halved over that many updates), or more than
@@ -34,6 +39,18 @@
 use super::line::LineSolver;
 use super::lubricant::Lubricant;
 use super::{FilmSolution, TehlError};
+
+/// Whether `TEHL_TRACE` is set: each temperature update is then traced on stderr.
+fn trace_enabled() -> bool {
+    std::env::var_os("TEHL_TRACE").is_some()
+}
+
+/// A temperature field that no longer changes but whose heat budget (generated = conducted
+/// into the solids + convected out) misses by more than this fraction is not a solution: a
+/// station whose own iteration found no root keeps its entry temperatures, which G(T) = T
+/// then passes trivially. Reported as a divergence (the fallbacks follow); every converged
+/// case of the validation grid closes to 4e-5.
+const HEAT_BUDGET_TOLERANCE: f64 = 0.01;
 
 /// A stalled iteration is restarted from its best field with its damping β multiplied by
 /// this, down to [`MIN_RELAXATION`].
@@ -142,36 +159,16 @@ impl LineSolver {
                 self.save_best();
             }
             hist.record(change, hottest);
-            if std::env::var("TEHL_TRACE").is_ok() {
-                let nz = self.nz;
-                let (mut bi, mut bv) = (0, 0.0);
-                for (j, (a, b)) in self.temp.iter().zip(&self.temp_entry).enumerate() {
-                    if (a - b).abs() > bv {
-                        bv = (a - b).abs();
-                        bi = j;
-                    }
-                }
-                let i = bi / nz;
-                for node in [0usize; 0] {
-                    let row: Vec<String> = (0..nz)
-                        .map(|k| {
-                            format!(
-                                "{:.0}/{:.0}",
-                                self.temp_entry[node * nz + k],
-                                self.temp[node * nz + k]
-                            )
-                        })
-                        .collect();
-                    let fl: Vec<String> = (0..nz)
-                        .map(|k| format!("{:.2}", self.thermal.flux[node * nz + k]))
-                        .collect();
-                    eprintln!("   node {node}: {}  F {}", row.join(" "), fl.join(" "));
-                }
-                eprintln!("upd {} change {change:.3e} it {it} step {step:.2e} hottest {hottest:.1} at node {i} x {:.3} layer {} P {:.3} H {:.4} h0 {:.4e} fill {:.3}", hist.updates, self.x[i], bi % nz, self.p[i], self.h[i], self.h0, self.nodes.fill[i]);
+            if trace_enabled() {
+                self.trace_update(hist.updates, change, it, step, hottest);
             }
             if change < self.cfg.tolerance_t_k && step < self.cfg.tolerance_p {
                 self.temp.copy_from_slice(&self.temp_entry);
-                return Ok(self.finish(lub, true, it, hist.updates, step, change));
+                let sol = self.finish(lub, true, it, hist.updates, step, change);
+                if sol.heat.imbalance().abs() > HEAT_BUDGET_TOLERANCE {
+                    return Err(self.diverged(&hist, change, hottest, "heat budget not closed"));
+                }
+                return Ok(sol);
             }
             let verdict = match self.check_progress(&mut hist, change, hottest, it)? {
                 Verdict::Continue => self.next_update(lub, beta, change, &mut it),
@@ -194,6 +191,23 @@ impl LineSolver {
                 Err(e) => return Err(e),
             }
         }
+    }
+
+    /// One line on stderr for an update (`TEHL_TRACE`): where the temperature changed most.
+    fn trace_update(&self, update: usize, change: f64, it: usize, step: f64, hottest: f64) {
+        let (mut at, mut most) = (0, 0.0);
+        for (j, (a, b)) in self.temp.iter().zip(&self.temp_entry).enumerate() {
+            if (a - b).abs() > most {
+                most = (a - b).abs();
+                at = j;
+            }
+        }
+        let (i, k) = (at / self.nz, at % self.nz);
+        eprintln!(
+            "update {update}: change {change:.3e} K at node {i} (x/a {:.3}, layer {k}), \
+             hottest {hottest:.1} K, Newton {it} (step {step:.2e}), P {:.3}, H {:.4}, h0 {:.4e}",
+            self.x[i], self.p[i], self.h[i], self.h0
+        );
     }
 
     /// The accelerated temperature update from T (`temp_entry`) and G(T) (`temp`), then the

@@ -42,6 +42,10 @@ use crate::config::{OilStiffness, Rheology, SolidTemperature, TehlConfig};
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
+/// Newton step at which the start without the limiting shear stress is taken as converged
+/// ([`LineSolver::unlimited_start`]).
+const UNLIMITED_START_TOLERANCE: f64 = 1e-4;
+
 /// The result of one solve: everything the chain and the CLI report, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FilmSolution {
@@ -412,6 +416,7 @@ impl LineSolver {
         if !(warm && self.warm.valid) {
             self.prepare(c, lub)?;
             self.hertz_start(lub);
+            self.unlimited_start(lub);
             return self.run(lub, thermal);
         }
         // a thermal film at high speed depends on the inlet length by up to 2 %: a thermal
@@ -594,13 +599,37 @@ impl LineSolver {
         self.h0 = h_target - lo;
     }
 
+    /// With a limiting shear stress, the start is the isothermal film of the same lubricant
+    /// without it (converged from Hertz to [`UNLIMITED_START_TOLERANCE`]); if that fails, Hertz
+    /// again. Why: Hertz's pressure gradient is unbounded at x = ±a, so the limited law starts
+    /// far beyond its knee there and the first Newton matrices are singular (measured: every
+    /// cold start failed above u_e ≈ 2 m/s for the seed pair's contacts; the film without
+    /// the limit has stresses near τ_L only where the limit then changes it).
+    fn unlimited_start(&mut self, lub: &Lubricant) {
+        if !lub.tau_l0_pa.is_finite() {
+            return;
+        }
+        let free = Lubricant {
+            tau_l0_pa: f64::INFINITY,
+            ..*lub
+        };
+        let mut it = 0;
+        let converged = self.evaluate(&free, false).is_some_and(|mut merit| {
+            self.newton_loop(&free, false, &mut it, &mut merit, UNLIMITED_START_TOLERANCE)
+                .is_ok()
+        });
+        if !converged {
+            self.hertz_start(lub);
+        }
+    }
+
     /// The isothermal Newton iteration to convergence; then, when `thermal`, the outer
     /// temperature iteration of `coupling.rs`.
     fn run(&mut self, lub: &Lubricant, thermal: bool) -> Result<FilmSolution, TehlError> {
         let mut it = 0;
-        let mut merit = self
-            .evaluate(lub, false)
-            .ok_or_else(|| self.breakdown(0, "initial film not positive"))?;
+        let mut merit = self.evaluate(lub, false).ok_or_else(|| {
+            self.breakdown(0, "initial film not positive or its residual not finite")
+        })?;
         let step = self.newton_loop(lub, false, &mut it, &mut merit, self.cfg.tolerance_p)?;
         if !thermal {
             return Ok(self.finish(lub, false, it, 0, step, 0.0));

@@ -48,6 +48,14 @@ const B_MAX: f64 = 500.0;
 /// stress; a film a thousand times over the rate that would reach τ_L carries 1.08 τ_L).
 const LIMIT_KNEE: f64 = 0.99;
 
+/// Largest exponent of the continuation beyond [`LIMIT_KNEE`] (reached at r ≈ 2.2): a trial
+/// iterate with a stress many times τ_L (a Hertzian start has an unbounded pressure gradient
+/// at x = ±a) keeps a finite flux. With 700 the flux overflowed there and a solve with the
+/// limiting shear stress failed at its first residual (measured: the seed pair at
+/// 10 170 r/min, w′ = 537 N/mm, R = 31.8 mm, u_e = 50.7 m/s, from Hertz and at every speed of
+/// its continuation).
+const LIMIT_GROWTH_MAX: f64 = 60.0;
+
 /// Factor L(r) by which the limiting shear stress multiplies the shear rate at stress ratio
 /// r = |τ|/τ_L ≥ 0, and dL/dr.
 fn limit_factor(r: f64) -> (f64, f64) {
@@ -59,7 +67,7 @@ fn limit_factor(r: f64) -> (f64, f64) {
         circ(r)
     } else {
         let (l, dl) = circ(LIMIT_KNEE);
-        let e = l * ((dl / l) * (r - LIMIT_KNEE)).min(700.0).exp();
+        let e = l * ((dl / l) * (r - LIMIT_KNEE)).min(LIMIT_GROWTH_MAX).exp();
         (e, e * dl / l)
     }
 }
