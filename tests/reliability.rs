@@ -382,7 +382,14 @@ fn chunks_of_one_grid_point_with_other_coefficients_are_refused() {
         },
     };
     assert!(write_chunk(&path, &data).unwrap());
-    let o = run(&["reduce", out.to_str().unwrap(), "--full"], &[]);
+    // The chunk was written in this process. HDF5 opens files without O_CLOEXEC, so a
+    // `gearsweep` child that another test thread forks while the file is open inherits the
+    // descriptor and its lock. The reducer then failed to lock the chunk (errno 11, seen once
+    // in CI). Only this reader runs without file locking: the other holder never writes.
+    let o = run(
+        &["reduce", out.to_str().unwrap(), "--full"],
+        &[("HDF5_USE_FILE_LOCKING", "FALSE")],
+    );
     assert!(!o.status.success(), "mixed coefficients were merged");
     assert!(
         stderr(&o).contains("other model coefficients"),
