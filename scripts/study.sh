@@ -3,7 +3,8 @@
 # (no-flash, isothermal, thermal; ΔΩ = 0.001 up and down) and the sensitivity set (the base and
 # each assumed parameter at −20 % and +20 %), each timed, then the report. Long: run it once.
 #   scripts/study.sh [--threads N]        (default 2)
-# Writes results/study-*/, results/sensitivity/*/ and results/study-times.txt.
+# Writes results/study-*/, results/sensitivity/*/ and results/study-times.txt. Results of
+# another build are refused by the sweep (the message is printed): remove them to recompute.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 threads=2
@@ -15,7 +16,11 @@ mkdir -p results/sensitivity
 run() { # name out args...
   local name="$1" out="$2"; shift 2
   local t0; t0=$(date +%s.%N)
-  "$bin" sweep "$@" --out "$out" --threads "$threads" --resume --no-plot >"$out.log" 2>&1
+  if ! "$bin" sweep "$@" --out "$out" --threads "$threads" --resume --no-plot >"$out.log" 2>&1; then
+    echo "study: $name failed (its log: $out.log):" >&2
+    tail -n 3 "$out.log" >&2
+    exit 1
+  fi
   printf '%s\t%.1f\n' "$name" "$(echo "$(date +%s.%N) - $t0" | bc)" | tee -a "$times"
 }
 for v in no-flash isothermal thermal; do
