@@ -76,16 +76,14 @@ pub struct ChainConfig {
     /// Most film layers of a thermal table (default 41; odd, 3–101; at or below
     /// `tehl.film_layers`: no refinement). A thermal table whose check fails, or one of whose
     /// solves fails, is solved again on a finer film, 2L − 1 layers from the L it used (11,
-    /// 21, 41), its fallback film the next finer within this bound: at 30–57 m/s the flash
-    /// temperature changes by up to a factor two between 11 and 21 layers (README, "The TEHL
-    /// chain").
+    /// 21, 41), its fallback film the next finer within this bound: at 28–51 m/s 11 layers do
+    /// not converge and 21 are within 11 % of 41 in ΔT (README, `scripts/layer-convergence.sh`).
     pub max_film_layers: usize,
     /// Most table nodes per side (default 13; 2–33; at or below `table_nodes_per_side`: no
     /// refinement). A table whose check still fails on the finest film is solved again with
     /// 2n − 1 nodes per side (the n nodes and those halfway between them in angle), within
-    /// this bound: near the pitch point the flash temperature rises from its rolling value
-    /// over a few per cent of slide-to-roll ratio, which 7 nodes resolve only to 5–8 % at
-    /// 5800–8700 r/min.
+    /// this bound: near the pitch point the flash temperature rises steeply from its rolling
+    /// value, where the check failed most often at 5809–10 170 r/min.
     pub max_table_nodes_per_side: usize,
     /// Gauss–Legendre points along each contact line (per side of the pitch point) for the
     /// film stiffness and friction integrals (default 6; 1–32), chosen by convergence.

@@ -17,8 +17,8 @@
 //! The table is checked against direct solves off its nodes (`chain.table_tolerance`). A
 //! thermal table that fails the check, or one of whose solves fails, is solved again on a
 //! finer film (2L − 1 layers, up to `chain.max_film_layers`): the check, not a speed rule,
-//! decides the film (measured for the seed pair: 11 layers pass up to 4357 r/min; at
-//! 5809–10 170 r/min the tables need 21–41).
+//! decides the film (measured for the seed pair, `scripts/chain-over-omega.sh`: 11 layers
+//! pass at 1452 and 2904 r/min; 4357–8713 r/min need 21–41; more nodes per side follow).
 
 use super::critical::{critical_points, CriticalError, CriticalPoint};
 use super::friction::{xu_kahraman, FrictionInputs};
@@ -50,8 +50,8 @@ pub enum ChainError {
     #[error(
         "the TEHL table's interpolation error of {quantity} is {error:.3e} at s = {s_mm:.3} mm, \
          w' = {w_n_per_mm:.1} N/mm (against a direct solve), above chain.table_tolerance = \
-         {tolerance:e} (thermal: on the finest film chain.max_film_layers allows): use more \
-         table nodes (chain.table_nodes_per_side, chain.table_load_nodes)"
+         {tolerance:e} after refinement (chain.max_film_layers, chain.max_table_nodes_per_side): \
+         use more table nodes (chain.table_nodes_per_side, chain.table_load_nodes)"
     )]
     TableTolerance {
         /// `k_oil` (relative to its value) or `ΔT flash` (relative to the table's largest ΔT).

@@ -184,9 +184,9 @@ pub struct FilmTable {
 impl FilmTable {
     /// Solve the table: `per_side` nodes on each side of the pitch point `s_pitch` over the
     /// path [0, g_α], `n_loads` loads over [w_lo, w_hi], each solve warm-started from the one
-    /// before ([`snake`] order; only the first starts from Hertz: measured, with the limiting
-    /// shear stress at 5809 r/min the pitch point fails from Hertz and converges from its
-    /// neighbour). If some solves needed the solver's
+    /// before ([`snake`] order; only the first starts from Hertz: measured with the limiting
+    /// shear stress at 5809 r/min, before `LineSolver`'s unlimited start, the pitch point
+    /// failed from Hertz and converged from its neighbour). If some solves needed the solver's
     /// finer-film fallback (`tehl.fallback_film_layers`), the table is solved again with the
     /// finer film throughout and `solver` replaced by a solver of that film, so that the
     /// table (and the checks against it) is one discretisation: interpolating across a change
@@ -248,13 +248,12 @@ impl FilmTable {
         let mut sides = Vec::new();
         let mut solves = 0;
         let mut layers = (usize::MAX, 0);
-        let mut row = 0;
-        for (lo, hi) in pieces {
+        for (side, (lo, hi)) in pieces.into_iter().enumerate() {
             let s = Chebyshev::new(lo, hi, per_side);
             let mut values = vec![0.0; per_side * n_loads * FIELDS];
             for (is, &sv) in s.nodes.iter().enumerate() {
                 for step in 0..n_loads {
-                    let iw = snake(row, step, n_loads);
+                    let iw = snake(side * per_side + is, step, n_loads);
                     let p = model.solve(solver, sv, loads.nodes[iw], solves > 0)?;
                     let used = solver.layers();
                     layers = (layers.0.min(used), layers.1.max(used));
@@ -262,7 +261,6 @@ impl FilmTable {
                     let at = (is * n_loads + iw) * FIELDS;
                     values[at..at + FIELDS].copy_from_slice(&p.fields());
                 }
-                row += 1;
             }
             sides.push(Side { s, lo, hi, values });
         }

@@ -48,8 +48,8 @@ fn trace_enabled() -> bool {
 /// A temperature field that no longer changes but whose heat budget (generated = conducted
 /// into the solids + convected out) misses by more than this fraction is not a solution: a
 /// station whose own iteration found no root keeps its entry temperatures, which G(T) = T
-/// then passes trivially. Reported as a divergence (the fallbacks follow); every converged
-/// case of the validation grid closes to 4e-5.
+/// then passes trivially. Reported as a divergence (the fallbacks follow); the validation grid
+/// and the envelope corners assert the same 1 % on every converged case.
 const HEAT_BUDGET_TOLERANCE: f64 = 0.01;
 
 /// A stalled iteration is restarted from its best field with its damping β multiplied by

@@ -36,6 +36,16 @@ const STATION_TOL_K: f64 = 1e-7;
 /// discrete field never falls below T0; a mid-iteration Jaeger history can ask for less).
 const ITERATE_FLOOR: f64 = 0.25;
 
+/// The fraction of a step of largest component `big` (K) that keeps it within
+/// [`STATION_MAX_STEP_K`].
+fn step_cap(big: f64) -> f64 {
+    if big > STATION_MAX_STEP_K {
+        STATION_MAX_STEP_K / big
+    } else {
+        1.0
+    }
+}
+
 /// Coefficients of a station's system that do not depend on its temperatures.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct StationCoefficients {
@@ -132,7 +142,8 @@ impl Thermal {
     /// it, `theta` then left where it was (a station at a near-fold of its shear heating would
     /// otherwise wander along the near-null direction, by kelvins from sweep to sweep, and the
     /// outer iteration circle: measured, the seed pair at 5809 r/min near the pitch point,
-    /// 157 updates before, 20 after). Leaves the residual and the Jacobian pieces at `theta`.
+    /// 157 updates before; with the damped step that follows, 45 on 11 layers and 18 on 21).
+    /// Leaves the residual and the Jacobian pieces at `theta`.
     #[allow(clippy::too_many_arguments)]
     fn station_line_search(
         &mut self,
@@ -144,18 +155,11 @@ impl Thermal {
         big: f64,
         floor: f64,
     ) -> Option<f64> {
-        let nz = self.layers;
         self.theta_save.copy_from_slice(&self.theta);
         let g_save = self.g;
-        let mut f = if big > STATION_MAX_STEP_K {
-            STATION_MAX_STEP_K / big
-        } else {
-            1.0
-        };
+        let mut f = step_cap(big);
         for _ in 0..8 {
-            for k in 0..nz {
-                self.theta[k] = (self.theta_save[k] + f * self.step[k]).max(floor);
-            }
+            self.move_from_save(f, floor);
             self.g = g_save;
             let merit = self.station_residual(lub, inp, i, c);
             if merit < merit0 {
@@ -212,14 +216,7 @@ impl Thermal {
             if lu_factor(&mut self.jac, nz, &mut self.piv) {
                 lu_solve(&self.jac, nz, &self.piv, &mut self.step);
                 let big = self.step.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                let f = if big > STATION_MAX_STEP_K {
-                    STATION_MAX_STEP_K / big
-                } else {
-                    1.0
-                };
-                for k in 0..nz {
-                    self.theta[k] = (self.theta_save[k] + f * self.step[k]).max(floor);
-                }
+                self.move_from_save(step_cap(big), floor);
                 // a wall held at its temperature (no Jaeger coefficient) keeps its row exact:
                 // the compromise of the damped step is only between the nonlinear rows
                 for (k, (b, base)) in [(0, c.w1), (nz - 1, c.w2)] {
@@ -238,6 +235,13 @@ impl Thermal {
         self.theta.copy_from_slice(&self.theta_save);
         self.g = g_save;
         None
+    }
+
+    /// `theta` = `theta_save` + f · `step`, floored.
+    fn move_from_save(&mut self, f: f64, floor: f64) {
+        for ((t, &t0), &d) in self.theta.iter_mut().zip(&self.theta_save).zip(&self.step) {
+            *t = (t0 + f * d).max(floor);
+        }
     }
 
     /// The neighbours' temperatures (θ = T − T0) and the interface fluxes of station i from
