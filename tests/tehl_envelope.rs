@@ -110,14 +110,28 @@ fn a_film_hotter_than_the_limit_is_a_runaway() {
     assert!(e.to_string().contains("thermal runaway"), "{e}");
 }
 
+/// The seed pair's sweep file with `overrides`.
+fn seed(overrides: &[&str]) -> gearsweep::config::SweepFile {
+    let over: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    gearsweep::config::load(std::path::Path::new("sweeps/seed.toml"), &over)
+        .expect("seed sweep")
+        .file
+}
+
+/// The seed pair's lubricant and solids with `overrides`, and its solver (all fallbacks).
+fn seed_solver(overrides: &[&str]) -> (Lubricant, LineSolver) {
+    let f = seed(overrides);
+    (
+        Lubricant::new(&f.lubricant, &f.solids),
+        LineSolver::new(&f.tehl),
+    )
+}
+
 /// The seed pair's lubricant and solids with `overrides`, and a solver without fallbacks
 /// (no finer film, no coarse grid, no continuation) whose temperature iteration may take
 /// `updates` updates: what the direct solve alone does.
 fn direct_solver(overrides: &[&str], updates: usize) -> (Lubricant, LineSolver) {
-    let over: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let f = gearsweep::config::load(std::path::Path::new("sweeps/seed.toml"), &over)
-        .expect("seed sweep")
-        .file;
+    let f = seed(overrides);
     let cfg = TehlConfig {
         fallback_film_layers: 0,
         fallback_grid_nodes: 0,
@@ -133,12 +147,14 @@ fn direct_solver(overrides: &[&str], updates: usize) -> (Lubricant, LineSolver) 
 }
 
 /// Near the pitch point at 5809 r/min (u_e = 30.1 m/s, SR −0.03) one station of the energy
-/// equation sits at a near-fold of its shear heating; its Newton iteration used to wander
-/// along the near-null direction when no step decreased its residual, and the outer
-/// iteration circled for 157 updates. Staying put there (`station.rs`), it converges within
-/// the 60 updates a first attempt has, on 11 and on 21 layers.
+/// equation sits at a near-fold of its shear heating. On 11 and on 21 layers it has no root:
+/// no step lowers its residual, it stays where it was and the field stops changing — that
+/// must be reported as a divergence ("a station without a root", with the station's
+/// residual), not taken for a solution (it was, with the heat budget off by under 1 %). With
+/// the default fallbacks the ladder of films reaches 41 layers, where it converges within
+/// the 60 updates of a first attempt with the heat budget closed to round-off.
 #[test]
-fn a_station_at_a_near_fold_does_not_stall_the_outer_iteration() {
+fn a_station_without_a_root_is_a_divergence_and_a_finer_film_solves_it() {
     let c = LineContact {
         load_n_per_m: 521.2867e3,
         radius_m: 34.63246e-3,
@@ -146,20 +162,26 @@ fn a_station_at_a_near_fold_does_not_stall_the_outer_iteration() {
         u_s: -0.8399,
     };
     for layers in ["tehl.film_layers=11", "tehl.film_layers=21"] {
-        let (lub, mut s) = direct_solver(&[layers], 60);
-        let f = s
-            .solve(&c, &lub, true)
-            .unwrap_or_else(|e| panic!("{layers}: {e}"));
-        assert!(
-            f.thermal_updates <= 60 && f.residual_t_k < 1e-3,
-            "{layers}: {f:?}"
-        );
-        assert!(
-            f.heat.imbalance().abs() < 0.01,
-            "{layers}: heat {:?}",
-            f.heat
-        );
+        let (lub, mut s) = direct_solver(&[layers], 200);
+        match s.solve(&c, &lub, true) {
+            Err(TehlError::ThermalDiverged {
+                reason,
+                station_residual_k,
+                change_k,
+                ..
+            }) => {
+                assert_eq!(reason, "a station without a root", "{layers}");
+                assert!(station_residual_k > 0.1 && change_k < 1e-3, "{layers}");
+            }
+            other => panic!("{layers}: expected a station without a root, got {other:?}"),
+        }
     }
+    let (lub, mut s) = seed_solver(&[]);
+    let f = s
+        .solve(&c, &lub, true)
+        .unwrap_or_else(|e| panic!("default ladder: {e}"));
+    assert!(f.thermal_updates <= 60 && f.residual_t_k < 1e-3, "{f:?}");
+    assert!(f.heat.imbalance().abs() < 1e-5, "heat {:?}", f.heat);
 }
 
 /// With the limiting shear stress a Hertzian start (its pressure gradient unbounded at

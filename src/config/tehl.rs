@@ -65,6 +65,11 @@ pub struct TehlConfig {
     /// (0: none; default 21). Where shear heating concentrates in a band a few layers thick
     /// the default 11 layers can leave the outer iteration circling.
     pub fallback_film_layers: usize,
+    /// The finer film that fails too is tried once more on 2n − 1 layers, and so on up to
+    /// this many (default 41; `fallback_film_layers` or less: no further film). Measured: the
+    /// seed pair at 5809 r/min, u_e = 30.1 m/s, SR −0.03 has a station of the energy equation
+    /// without a root on 11 and on 21 layers and converges in 13 updates on 41.
+    pub max_fallback_film_layers: usize,
     /// Temperature updates a thermal attempt may take when a fallback (finer film,
     /// continuation) follows it; the last attempt may take `max_thermal_updates` (default 60).
     pub fallback_after_updates: usize,
@@ -135,6 +140,7 @@ impl Default for TehlConfig {
             solid_temperature: SolidTemperature::MovingSource,
             max_temperature_k: 1000.0,
             fallback_film_layers: 21,
+            max_fallback_film_layers: 41,
             fallback_after_updates: 60,
             continuation: true,
             fallback_grid_nodes: 97,
@@ -236,6 +242,12 @@ impl TehlConfig {
                     "must be 0 (none) or between 3 and 101, got {}",
                     self.fallback_film_layers
                 ),
+            ));
+        }
+        if self.max_fallback_film_layers > 101 {
+            return Err(Invalid::new(
+                "tehl.max_fallback_film_layers",
+                format!("must be at most 101, got {}", self.max_fallback_film_layers),
             ));
         }
         if self.fallback_grid_nodes != 0 && !(33..=2049).contains(&self.fallback_grid_nodes) {

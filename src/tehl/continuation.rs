@@ -3,11 +3,14 @@
 //!
 //! Order: the direct solve (a failed warm start retried from Hertz); for a thermal solve, the
 //! same contact on `tehl.fallback_film_layers` layers across the film (a solver of its own,
-//! allocated with this one) — where the shear heating concentrates in a band a few layers
-//! thick, 11 layers leave the band's position to hop between layers from one temperature
-//! update to the next and the outer iteration circles (measured: w′ = 100 N/mm, R = 5 mm,
-//! u_e = 10 m/s, SR 0.5 stalls at 11 layers and converges in 21 updates at 15 or 21) —
-//! then continuation in speed on the finer film. The next warm solve starts on the film
+//! allocated with this one), and if that fails too on 2n − 1 layers, up to
+//! `tehl.max_fallback_film_layers` (a ladder of solvers, each the next one's fallback) —
+//! where the shear heating concentrates in a band a few layers thick, 11 layers leave the
+//! band's position to hop between layers from one temperature update to the next and the
+//! outer iteration circles (measured: w′ = 100 N/mm, R = 5 mm, u_e = 10 m/s, SR 0.5 stalls at
+//! 11 layers and converges in 21 updates at 15 or 21), and a station of the energy equation
+//! can be without a root (measured: the seed pair at 5809 r/min, u_e = 30.1 m/s, SR −0.03, on
+//! 11 and 21 layers; 41 converge) — then continuation in speed on the first finer film. The next warm solve starts on the film
 //! that solved the last contact.
 //!
 //! A direct solve starts from Hertz (or the previous contact) and fails where that start is
@@ -102,11 +105,58 @@ impl LineSolver {
             return Some(sol);
         }
         let fine = self.fine.as_deref_mut().filter(|_| thermal)?;
+        fine.on_fine = false;
         fine.update_budget = fine.cfg.max_thermal_updates;
         fine.warm_from(src);
         let sol = fine.solve_direct(c, lub, thermal, true).ok()?;
         self.on_fine = true;
         Some(sol)
+    }
+
+    /// A warm solve on the film that solved the last contact (this one or a finer one of
+    /// the ladder) with `budget` temperature updates.
+    fn solve_warm_on_current(
+        &mut self,
+        c: &LineContact,
+        lub: &Lubricant,
+        thermal: bool,
+        budget: usize,
+    ) -> Result<FilmSolution, TehlError> {
+        match self.fine.as_deref_mut() {
+            Some(fine) if self.on_fine => fine.solve_warm_on_current(c, lub, thermal, budget),
+            _ => {
+                self.update_budget = budget;
+                self.solve_direct(c, lub, thermal, true)
+            }
+        }
+    }
+
+    /// A solve from Hertz on this film and, while the temperature iteration fails, on each
+    /// finer film of the ladder in turn (`on_fine` marks the film that converged); the
+    /// failure on this film if none converges.
+    fn solve_on_finer_films(
+        &mut self,
+        c: &LineContact,
+        lub: &Lubricant,
+        thermal: bool,
+        budget: usize,
+    ) -> Result<FilmSolution, TehlError> {
+        self.on_fine = false;
+        self.update_budget = budget;
+        let e = match self.solve_direct(c, lub, thermal, false) {
+            Err(e) if e.retry_by_continuation() && self.last_updates > 0 => e,
+            other => return other,
+        };
+        let Some(fine) = self.fine.as_deref_mut() else {
+            return Err(e);
+        };
+        match fine.solve_on_finer_films(c, lub, thermal, budget) {
+            Ok(sol) => {
+                self.on_fine = true;
+                Ok(sol)
+            }
+            Err(_) => Err(e),
+        }
     }
 
     /// The direct solve, then the fallbacks (module doc).
@@ -124,12 +174,8 @@ impl LineSolver {
         let continuation = self.cfg.continuation;
         let refine = thermal && self.fine.is_some();
         if warm && self.on_fine {
-            let fine = self
-                .fine
-                .as_deref_mut()
-                .expect("on_fine implies a fine solver");
-            fine.update_budget = if continuation { quick } else { full };
-            if let Ok(sol) = fine.solve_direct(c, lub, thermal, true) {
+            let budget = if continuation { quick } else { full };
+            if let Ok(sol) = self.solve_warm_on_current(c, lub, thermal, budget) {
                 return Ok(sol);
             }
         }
@@ -151,8 +197,8 @@ impl LineSolver {
                 .fine
                 .as_deref_mut()
                 .expect("refine implies a fine solver");
-            fine.update_budget = if continuation { quick } else { full };
-            let fe = match fine.solve_direct(c, lub, thermal, false) {
+            let budget = if continuation { quick } else { full };
+            let fe = match fine.solve_on_finer_films(c, lub, thermal, budget) {
                 Err(fe) if fe.retry_by_continuation() => fe,
                 other => return other,
             };

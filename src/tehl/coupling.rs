@@ -27,8 +27,14 @@
 //!   the last [`RISING_UPDATES`] updates is a physical runaway ([`TehlError::ThermalRunaway`]:
 //!   the film heats faster than it can conduct and convect the heat away at any temperature
 //!   the viscosity law covers — a Newtonian film sheared at GPa pressure does this);
-//! - a field that settles with its heat budget off by more than [`HEAT_BUDGET_TOLERANCE`]
-//!   is a divergence too (a station of the energy equation without a root);
+//! - a field that settles while a station of the energy equation is left at a residual above
+//!   `tolerance_t_k` is a divergence too ("a station without a root": near a fold of its
+//!   shear heating no step lowers that station's residual, it stays where it was, and the
+//!   field stops changing; measured, the seed pair at 10 166 r/min, s = 1.8 mm on the path,
+//!   warm-started from s = 1.6 mm: a station left at 7.5 K while the field settled to 8e-4 K,
+//!   its flash temperature 1.7 K above the cold-started solution, heat budget off by 0.96 %;
+//!   a solved station is left below 1e-6 K), and so is one whose heat budget is off by more
+//!   than [`HEAT_BUDGET_TOLERANCE`];
 //! - anything else that does not settle — G(T) over the limit after a non-monotone history,
 //!   no new smallest temperature change for `thermal_stall_updates` updates (or the
 //!   smallest change not halved over that many updates), or more than
@@ -164,6 +170,9 @@ impl LineSolver {
             }
             if change < self.cfg.tolerance_t_k && step < self.cfg.tolerance_p {
                 self.temp.copy_from_slice(&self.temp_entry);
+                if self.thermal.worst_station_residual_k() > self.cfg.tolerance_t_k {
+                    return Err(self.diverged(&hist, change, hottest, "a station without a root"));
+                }
                 let sol = self.finish(lub, true, it, hist.updates, step, change);
                 if sol.heat.imbalance().abs() > HEAT_BUDGET_TOLERANCE {
                     return Err(self.diverged(&hist, change, hottest, "heat budget not closed"));
@@ -205,8 +214,13 @@ impl LineSolver {
         let (i, k) = (at / self.nz, at % self.nz);
         eprintln!(
             "update {update}: change {change:.3e} K at node {i} (x/a {:.3}, layer {k}), \
-             hottest {hottest:.1} K, Newton {it} (step {step:.2e}), P {:.3}, H {:.4}, h0 {:.4e}",
-            self.x[i], self.p[i], self.h[i], self.h0
+             hottest {hottest:.1} K, Newton {it} (step {step:.2e}), P {:.3}, H {:.4}, h0 {:.4e}, \
+             station residual {:.2e} K",
+            self.x[i],
+            self.p[i],
+            self.h[i],
+            self.h0,
+            self.thermal.worst_station_residual_k()
         );
     }
 
@@ -295,6 +309,7 @@ impl LineSolver {
             best_change_k: hist.best_change,
             best_update: hist.best_update,
             max_temperature_k: hottest,
+            station_residual_k: self.thermal.worst_station_residual_k(),
             layers: self.nz,
             w_n_per_m: self.contact.load_n_per_m,
             radius_m: self.contact.radius_m,

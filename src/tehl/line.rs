@@ -260,7 +260,8 @@ pub struct LineSolver {
     pub(super) wb: Vec<f64>,
     pub(super) contact: LineContact,
     warm: Warm,
-    /// The same solver with `tehl.fallback_film_layers` layers (none for itself).
+    /// The same solver with `tehl.fallback_film_layers` layers (its own `fine` the next film
+    /// of the ladder up to `tehl.max_fallback_film_layers`, `continuation.rs`).
     pub(super) fine: Option<Box<LineSolver>>,
     /// The same solver on `tehl.fallback_grid_nodes` nodes (grid continuation; none for
     /// itself or when not coarser).
@@ -280,9 +281,11 @@ impl LineSolver {
         let n = settings.grid_nodes.clamp(33, 2049);
         let nz = settings.film_layers.clamp(3, 101);
         let fine = (settings.fallback_film_layers > nz).then(|| {
+            let fb = settings.fallback_film_layers;
+            let next = (2 * fb - 1).min(settings.max_fallback_film_layers);
             Box::new(LineSolver::new(&TehlConfig {
-                film_layers: settings.fallback_film_layers,
-                fallback_film_layers: 0,
+                film_layers: fb,
+                fallback_film_layers: if next > fb { next } else { 0 },
                 ..settings.clone()
             }))
         });
@@ -886,10 +889,10 @@ impl LineSolver {
         self.current().nz
     }
 
-    /// The solver that holds the last solution: this one or its finer-film fallback.
+    /// The solver that holds the last solution: this one or one of its finer-film fallbacks.
     pub(super) fn current(&self) -> &LineSolver {
         match (&self.fine, self.on_fine) {
-            (Some(f), true) => f,
+            (Some(f), true) => f.current(),
             _ => self,
         }
     }

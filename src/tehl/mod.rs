@@ -148,13 +148,16 @@ pub enum TehlError {
     },
     /// The temperature iteration did not settle: a numerical failure (not a physical one),
     /// with its history. `reason`: "stalled" (no new smallest temperature change for
-    /// `tehl.thermal_stall_updates` updates), "too many updates" (`tehl.max_thermal_updates`)
-    /// or "film over the temperature limit" (reached without a steady rise).
+    /// `tehl.thermal_stall_updates` updates), "too many updates" (`tehl.max_thermal_updates`),
+    /// "film over the temperature limit" (reached without a steady rise), "a station without a
+    /// root" (the field stopped changing with a station of the energy equation left at a
+    /// residual above `tehl.tolerance_t_k`) or "heat budget not closed".
     #[error(
         "line TEHL temperature iteration diverged ({reason}) after {updates} updates at \
          w' = {w_n_per_m:.6e} N/m, R = {radius_m:.6e} m, u_e = {u_e:.4} m/s, u_s = {u_s:.4} m/s: \
          last temperature change {change_k:.3e} K, smallest {best_change_k:.3e} K at update \
-         {best_update}, hottest film {max_temperature_k:.1} K, {layers} film layers"
+         {best_update}, hottest film {max_temperature_k:.1} K, largest station residual \
+         {station_residual_k:.2e} K, {layers} film layers"
     )]
     ThermalDiverged {
         /// Temperature updates done.
@@ -169,6 +172,9 @@ pub enum TehlError {
         best_update: usize,
         /// Hottest film temperature of the last update, K.
         max_temperature_k: f64,
+        /// Largest scaled residual a station of the energy equation was left at in the last
+        /// update, K (a solved station: below 1e-6 K).
+        station_residual_k: f64,
         /// Layers across the film.
         layers: usize,
         /// Load per unit length, N/m.

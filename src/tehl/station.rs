@@ -114,7 +114,8 @@ impl Thermal {
                 None => break,
             }
         }
-        self.station_residual(lub, inp, i, &c);
+        let merit = self.station_residual(lub, inp, i, &c);
+        self.worst_station_k = self.worst_station_k.max(merit.sqrt());
     }
 
     /// Residual of the station at `theta` (into `res`, Jacobian pieces refreshed) and its

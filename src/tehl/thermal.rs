@@ -228,6 +228,8 @@ pub struct Thermal {
     pub(super) h: f64,
     pub(super) g: f64,
     pub(super) wall_q: (f64, f64),
+    /// Largest scaled residual √Σ(r_k/J_kk)² (K) a station was left at in the last sweep.
+    pub(super) worst_station_k: f64,
 }
 
 impl Thermal {
@@ -270,6 +272,7 @@ impl Thermal {
             h: 0.0,
             g: 0.0,
             wall_q: (0.0, 0.0),
+            worst_station_k: 0.0,
         }
     }
 
@@ -281,6 +284,14 @@ impl Thermal {
     /// Heat flux into solid 2 (z = h) at every node, W/m².
     pub fn flux_solid2(&self) -> &[f64] {
         &self.q2
+    }
+
+    /// The largest residual a station of the last sweep was left at, K: its Newton
+    /// residual scaled by the diagonal, √Σ(r_k/J_kk)². A station whose own iteration found no
+    /// root (near a fold of its shear heating no step lowers the residual, and the station
+    /// stays where it was) leaves kelvins here while the field stops changing.
+    pub fn worst_station_residual_k(&self) -> f64 {
+        self.worst_station_k
     }
 
     /// Dissipation τ γ̇ of the last sweep, `[node * layers + layer]`, W/m³.
@@ -331,6 +342,7 @@ impl Thermal {
         let (n, nz) = (self.nodes, self.layers);
         let first = inp.first.clamp(1, n - 1);
         let mut change: f64 = 0.0;
+        self.worst_station_k = 0.0;
         for tk in t.iter_mut().take(first * nz) {
             change = change.max((*tk - lub.t0_k).abs());
             *tk = lub.t0_k;
