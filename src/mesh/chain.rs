@@ -29,6 +29,7 @@ use crate::gear::{kinematics, ContactLine, GearPair, GeometryError, MeshCycle};
 use crate::quadrature::gauss_legendre;
 use crate::tehl::{LineSolver, Lubricant};
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 use std::time::Instant;
 
 /// Errors of the chain.
@@ -187,7 +188,8 @@ pub struct ChainResult {
     pub path: Vec<PathPoint>,
     /// Mean tooth mesh stiffness without the film k_m, N/m.
     pub k_mean_tooth_n_per_m: f64,
-    /// TEHL solves for the table (0 for no-flash).
+    /// TEHL solves for the table and its checks, those of tables given up for a finer one
+    /// included (0 for no-flash).
     pub table_solves: usize,
     /// Interpolation check (None for no-flash).
     pub table_check: Option<TableCheck>,
@@ -413,8 +415,10 @@ fn with_film(
         curvature: sweep.gear.curvature,
         lubricant: &lubricant,
         thermal: variant == Variant::Thermal,
+        solves: Cell::new(0),
     };
     let (table, check, mut solver) = checked_table(sweep, &model, g, loads)?;
+    let table_solves = model.solves.get();
     let c = &sweep.chain;
     let critical = critical_points(sweep, &model, &mut solver, cycle, loads)?;
     let ev = Evaluator {
@@ -425,7 +429,7 @@ fn with_film(
         s_pitch: g.s_pitch(),
     };
     let mut r = empty_result(sweep, variant, cycle, loads);
-    r.table_solves = ev.table.solves + check.points;
+    r.table_solves = table_solves;
     r.table_check = Some(check);
     r.critical = critical;
     r.k_mesh_n_per_m = vec![0.0; cycle.samples];
@@ -454,7 +458,6 @@ fn checked_table(
     let c = &sweep.chain;
     let mut tehl = sweep.tehl.clone();
     let mut per_side = c.table_nodes_per_side;
-    let mut solves = 0;
     loop {
         let mut solver = LineSolver::new(&tehl);
         let outcome = FilmTable::build(
@@ -470,8 +473,7 @@ fn checked_table(
             check_table(model, &table, &mut solver, g, (w_lo, w_hi), tol).map(|ch| (table, ch))
         });
         let e = match outcome {
-            Ok((mut table, check)) => {
-                table.solves += solves;
+            Ok((table, check)) => {
                 let check = TableCheck {
                     film_layers: if model.thermal { solver.layers() } else { 0 },
                     nodes_per_side: per_side,
@@ -483,9 +485,6 @@ fn checked_table(
         };
         let used = solver.layers().max(tehl.film_layers);
         let tolerance = matches!(e, ChainError::TableTolerance { .. });
-        if tolerance {
-            solves += 2 * per_side * c.table_load_nodes + CHECK_POINTS.len();
-        }
         if model.thermal && used < c.max_film_layers && refinable(&e) {
             let layers = (2 * used - 1).min(c.max_film_layers);
             let fallback = (2 * layers - 1).min(c.max_film_layers);

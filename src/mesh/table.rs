@@ -10,6 +10,7 @@ use crate::gear::{kinematics, GearPair};
 use crate::quadrature::Chebyshev;
 use crate::tehl::{FilmSolution, LineContact, LineSolver, Lubricant, TehlError};
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 
 /// Number of tabulated fields (see [`FilmPoint`]).
 const FIELDS: usize = 6;
@@ -118,6 +119,8 @@ pub struct FilmModel<'a> {
     pub lubricant: &'a Lubricant,
     /// Solve the temperatures (false: isothermal at T0).
     pub thermal: bool,
+    /// TEHL solves made through [`FilmModel::solve`] so far, failed ones included.
+    pub solves: Cell<usize>,
 }
 
 impl FilmModel<'_> {
@@ -142,6 +145,7 @@ impl FilmModel<'_> {
         w: f64,
         warm: bool,
     ) -> Result<FilmPoint, TableError> {
+        self.solves.set(self.solves.get() + 1);
         let c = self.contact(s, w);
         let err = |tehl| TableError {
             tehl: Box::new(tehl),
