@@ -11,7 +11,7 @@ def main(path):
     by = {}
     for r in rows:
         by.setdefault((r["omega"], r["speed_rpm"]), {})[r["variant"]] = r
-    print("| Ω | r/min | k̄ mean isothermal | k̄ mean thermal | ΔT_max thermal K | ḡ amplitude isoth. / thermal | thermal TEHL solves |")
+    print("| Ω | r/min | k̄ mean isothermal | k̄ mean thermal | ΔT_max thermal K | ḡ amplitude isoth. / thermal | thermal TEHL solves (table kept) |")
     print("|---|---|---|---|---|---|---|")
     for (omega, rpm), v in sorted(by.items()):
         iso, th = v.get("isothermal"), v.get("thermal")
@@ -23,7 +23,11 @@ def main(path):
                 return "failed"
             return format(r[key], fmt)
 
-        solves = "—" if th is None else ("cached" if th.get("cached") else str(th["table_solves"]))
+        if th is None or th.get("error"):
+            solves = "—"
+        else:
+            film = f"{th['film_layers']} layers, {th['nodes_per_side']} nodes/side"
+            solves = f"{'cached' if th.get('cached') else th['table_solves']} ({film})"
         print(
             f"| {omega:.2f} | {rpm:.0f} | {val(iso, 'kbar_mean', '.4f')} | {val(th, 'kbar_mean', '.4f')} "
             f"| {val(th, 'dt_flash_max_k', '.1f')} | {val(iso, 'gbar_amplitude', '.2e')} / "

@@ -475,7 +475,7 @@ fn checked_table(
         let e = match outcome {
             Ok((table, check)) => {
                 let check = TableCheck {
-                    film_layers: if model.thermal { solver.layers() } else { 0 },
+                    film_layers: if model.thermal { table.film_layers } else { 0 },
                     nodes_per_side: per_side,
                     ..check
                 };

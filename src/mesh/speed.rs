@@ -131,8 +131,15 @@ pub struct OmegaRow {
     pub dt_flash_max_k: f64,
     /// Largest harmonic amplitude of ḡ (0 for no-flash).
     pub gbar_amplitude: f64,
-    /// TEHL solves of the chain (0 when read from the cache or for no-flash).
+    /// TEHL solves of the chain's table and its checks, given-up tables included (0 for
+    /// no-flash; a cached chain's as computed).
     pub table_solves: usize,
+    /// Film layers of the thermal table that passed its check (0: isothermal, no-flash or
+    /// failed).
+    pub film_layers: usize,
+    /// Table nodes per side of the pitch point of the table that passed (0: no-flash or
+    /// failed).
+    pub nodes_per_side: usize,
     /// Whether the chain came from the cache.
     pub cached: bool,
     /// Why the chain failed at this Ω (the values are NaN then), None when it ran.
@@ -169,6 +176,8 @@ pub fn over_omega(
                 dt_flash_max_k: f64::NAN,
                 gbar_amplitude: f64::NAN,
                 table_solves: 0,
+                film_layers: 0,
+                nodes_per_side: 0,
                 cached: false,
                 error: Some(e.to_string()),
             })
@@ -193,6 +202,8 @@ fn omega_row(
         dt_flash_max_k: chain.dt_flash_max_k.iter().fold(0.0, |m, &t| m.max(t)),
         gbar_amplitude: c.gbar.amplitudes().iter().fold(0.0, |m, &a| m.max(a)),
         table_solves: chain.table_solves,
+        film_layers: chain.table_check.map_or(0, |t| t.film_layers),
+        nodes_per_side: chain.table_check.map_or(0, |t| t.nodes_per_side),
         cached: outcome == super::CacheOutcome::Hit,
         error: None,
     })

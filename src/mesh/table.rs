@@ -183,6 +183,9 @@ pub struct FilmTable {
     loads: Chebyshev,
     /// Number of TEHL solves that built the table.
     pub solves: usize,
+    /// Film layers of its solves (the most any used: a table of mixed films is kept only when
+    /// the finer film alone fails somewhere, see [`FilmTable::build`]).
+    pub film_layers: usize,
 }
 
 impl FilmTable {
@@ -272,6 +275,7 @@ impl FilmTable {
             sides,
             loads,
             solves,
+            film_layers: layers.1,
         };
         Ok((table, layers))
     }

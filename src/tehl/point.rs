@@ -78,6 +78,27 @@ pub enum PointError {
         /// R_y, m.
         ry_m: f64,
     },
+    /// The temperature field stopped changing while a station of the energy equation was
+    /// left without a root (its scaled residual above `tehl.tolerance_t_k`): not a solution
+    /// (the line solver's "a station without a root", `coupling.rs`).
+    #[error(
+        "point TEHL temperature iteration stopped after {updates} updates with a station of \
+         the energy equation left at a residual of {station_residual_k:.2e} K (last \
+         temperature change {residual_t_k:.3e} K) at F = {load_n:.6e} N, {layers} film \
+         layers: try more layers (tehl.film_layers)"
+    )]
+    StationWithoutRoot {
+        /// Temperature updates done.
+        updates: usize,
+        /// Largest scaled station residual, K.
+        station_residual_k: f64,
+        /// Last largest temperature change, K.
+        residual_t_k: f64,
+        /// Load, N.
+        load_n: f64,
+        /// Layers across the film.
+        layers: usize,
+    },
     /// The film temperature exceeded `tehl.max_temperature_k`, or the iterate lost its
     /// numbers.
     #[error(
@@ -235,6 +256,9 @@ pub struct PointSolver {
     hertz_k: f64,
     a_y: f64,
     cycles: usize,
+    /// Largest residual a station of the energy equation was left at in the last
+    /// temperature map, over all rows, K (`Thermal::worst_station_residual_k`).
+    station_residual_k: f64,
 }
 
 impl PointSolver {
@@ -255,6 +279,7 @@ impl PointSolver {
             rows: RowFields::new(n, nz),
             temp_entry: vec![0.0; half],
             temp_map: vec![0.0; half],
+            station_residual_k: 0.0,
             ph: Physics {
                 a: 1.0,
                 p_h: 1.0,
@@ -439,6 +464,15 @@ impl PointSolver {
                 .copy_from_slice(&self.mg.levels[top].temp[off..]);
             let change = self.temperature_map(lub);
             if change < self.cfg.tolerance_t_k && pressure_ok {
+                if self.station_residual_k > self.cfg.tolerance_t_k {
+                    return Err(PointError::StationWithoutRoot {
+                        updates: update,
+                        station_residual_k: self.station_residual_k,
+                        residual_t_k: change,
+                        load_n: self.contact.load_n,
+                        layers: self.nz,
+                    });
+                }
                 let top_lv = &mut self.mg.levels[top];
                 top_lv.temp[off..].copy_from_slice(&self.temp_entry);
                 self.mirror_temperatures();
@@ -513,6 +547,7 @@ impl PointSolver {
         self.mg.evaluate(top, lub, &self.ph);
         let ny = self.mg.finest().ny;
         let mut change = 0.0f64;
+        self.station_residual_k = 0.0;
         for j in ny / 2..ny {
             self.row_fields(lub, j, true);
             let (lv, rows, ph) = (&mut self.mg.levels[top], &self.rows, &self.ph);
@@ -521,6 +556,9 @@ impl PointSolver {
             let t = &mut lv.temp[j * nx * nz..(j + 1) * nx * nz];
             let off = (j - ny / 2) * nx * nz;
             self.thermal.sweep(lub, &inp, t);
+            self.station_residual_k = self
+                .station_residual_k
+                .max(self.thermal.worst_station_residual_k());
             for (a, b) in t.iter().zip(&self.temp_entry[off..off + nx * nz]) {
                 change = change.max((a - b).abs());
             }
