@@ -181,8 +181,6 @@ fn snake(row: usize, step: usize, n_loads: usize) -> usize {
 pub struct FilmTable {
     sides: Vec<Side>,
     loads: Chebyshev,
-    /// Number of TEHL solves that built the table.
-    pub solves: usize,
     /// Film layers of its solves (the most any used: a table of mixed films is kept only when
     /// the finer film alone fails somewhere, see [`FilmTable::build`]).
     pub film_layers: usize,
@@ -218,10 +216,7 @@ impl FilmTable {
         };
         *solver = LineSolver::new(&fine);
         match Self::solve_nodes(model, solver, s_pitch, per_side, loads) {
-            Ok((again, _)) => Ok(FilmTable {
-                solves: table.solves + again.solves,
-                ..again
-            }),
+            Ok((again, _)) => Ok(again),
             // a contact the finer film alone does not solve (measured: the seed pair at
             // 5809 r/min, u_e = 30.4 m/s, SR 0.03 converges on 11 layers and stalls on 21):
             // the first table, its mixed discretisation checked like any other
@@ -274,7 +269,6 @@ impl FilmTable {
         let table = FilmTable {
             sides,
             loads,
-            solves,
             film_layers: layers.1,
         };
         Ok((table, layers))

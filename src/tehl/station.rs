@@ -101,7 +101,7 @@ impl Thermal {
                 self.step[k] = -self.res[k];
             }
             lu_solve(&self.jac, nz, &self.piv, &mut self.step);
-            let big = self.step.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let big = self.largest_step();
             if big < STATION_TOL_K {
                 break;
             }
@@ -156,8 +156,7 @@ impl Thermal {
         big: f64,
         floor: f64,
     ) -> Option<f64> {
-        self.theta_save.copy_from_slice(&self.theta);
-        let g_save = self.g;
+        let g_save = self.save_iterate();
         let mut f = step_cap(big);
         for _ in 0..8 {
             self.move_from_save(f, floor);
@@ -168,8 +167,7 @@ impl Thermal {
             }
             f *= 0.5;
         }
-        self.theta.copy_from_slice(&self.theta_save);
-        self.g = g_save;
+        self.restore_iterate(g_save);
         None
     }
 
@@ -204,8 +202,7 @@ impl Thermal {
                     .sum();
             }
         }
-        self.theta_save.copy_from_slice(&self.theta);
-        let g_save = self.g;
+        let g_save = self.save_iterate();
         let mut lambda = 1e-4;
         for _ in 0..LM_TRIES {
             self.jac.copy_from_slice(&self.lm_a);
@@ -216,7 +213,7 @@ impl Thermal {
             }
             if lu_factor(&mut self.jac, nz, &mut self.piv) {
                 lu_solve(&self.jac, nz, &self.piv, &mut self.step);
-                let big = self.step.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let big = self.largest_step();
                 self.move_from_save(step_cap(big), floor);
                 // a wall held at its temperature (no Jaeger coefficient) keeps its row exact:
                 // the compromise of the damped step is only between the nonlinear rows
@@ -233,9 +230,26 @@ impl Thermal {
             }
             lambda *= 10.0;
         }
+        self.restore_iterate(g_save);
+        None
+    }
+
+    /// Keep `theta` in `theta_save` for a trial step; returns the pressure gradient `g`
+    /// (Pa/m, which the residual moves to hold the Poiseuille flux) to restore with it.
+    fn save_iterate(&mut self) -> f64 {
+        self.theta_save.copy_from_slice(&self.theta);
+        self.g
+    }
+
+    /// Back to the iterate [`Self::save_iterate`] kept.
+    fn restore_iterate(&mut self, g_save: f64) {
         self.theta.copy_from_slice(&self.theta_save);
         self.g = g_save;
-        None
+    }
+
+    /// Largest component of `step`, K.
+    fn largest_step(&self) -> f64 {
+        self.step.iter().fold(0.0f64, |m, v| m.max(v.abs()))
     }
 
     /// `theta` = `theta_save` + f · `step`, floored.
