@@ -98,7 +98,31 @@ pub fn commit(tmp: &Path, path: &Path) -> io::Result<()> {
         let _ = fs::remove_file(tmp);
         return Err(e);
     }
+    hold_after_commit(path);
     sync_parent(path)
+}
+
+/// Environment variable of the kill tests' hook: a process that has just renamed (or linked)
+/// a file of this name into place says so on stderr and waits there to be killed, so a test
+/// can kill it at the one instant a timer cannot hit reliably.
+pub const HOLD_AFTER_COMMIT_ENV: &str = "GEARSWEEP_TEST_HOLD_AFTER_COMMIT";
+
+/// The line [`hold_after_commit`] prints before it waits.
+pub const HOLD_AFTER_COMMIT_SAYS: &str = "gearsweep: test hook: holding after the commit of";
+
+fn hold_after_commit(path: &Path) {
+    let Ok(name) = std::env::var(HOLD_AFTER_COMMIT_ENV) else {
+        return;
+    };
+    if path
+        .file_name()
+        .is_some_and(|n| n.to_string_lossy() == name)
+    {
+        eprintln!("{HOLD_AFTER_COMMIT_SAYS} {}", path.display());
+        loop {
+            std::thread::sleep(std::time::Duration::from_secs(3600));
+        }
+    }
 }
 
 /// Move a complete temporary file into place only if nothing is there yet. Returns false
@@ -110,6 +134,9 @@ pub fn commit_new(tmp: &Path, path: &Path) -> io::Result<bool> {
         Err(e) if e.kind() == io::ErrorKind::AlreadyExists => Ok(false),
         Err(e) => Err(e),
     });
+    if matches!(linked, Ok(true)) {
+        hold_after_commit(path);
+    }
     // the temporary goes whatever happened: linked, lost, or failed
     let removed = fs::remove_file(tmp);
     let won = linked?;

@@ -618,3 +618,347 @@ fn a_full_disk_stops_the_sweep_and_clears_its_markers() {
         .count();
     assert_eq!(temps, 0, "temporaries left behind");
 }
+
+// ---- kills at any instant (issue 26): a file committed by rename is the old one, absent or
+// the complete new one, read whole by h5py, whatever instant a process is killed at ----
+
+/// The signals a user or a scheduler ends a process with.
+const SIGNALS: [(i32, &str); 3] = [
+    (libc::SIGTERM, "SIGTERM"),
+    (libc::SIGINT, "SIGINT"),
+    (libc::SIGKILL, "SIGKILL"),
+];
+
+/// Instants spread over `run` (a little past its end), one per kill.
+const KILLS: usize = 18;
+
+/// Spawn gearsweep with `args`, send `signal` after `after`; true if it was still running.
+fn kill_after(args: &[&str], after: std::time::Duration, signal: i32) -> bool {
+    let mut child = gearsweep()
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(after);
+    let running = child.try_wait().unwrap().is_none();
+    if running {
+        // SAFETY: kill(2) on our own child's pid, which has not been reaped yet.
+        unsafe {
+            libc::kill(child.id() as i32, signal);
+        }
+    }
+    let _ = child.wait();
+    running
+}
+
+/// Spawn gearsweep with `args` and the test hook that holds it right after it commits a file
+/// named `name`; SIGKILL it there.
+fn kill_right_after_commit(args: &[&str], name: &str) {
+    use std::io::BufRead;
+    let mut child = gearsweep()
+        .args(args)
+        .env(gearsweep::durable::HOLD_AFTER_COMMIT_ENV, name)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let err = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut said = Vec::new();
+    for line in err.lines() {
+        let line = line.unwrap();
+        if line.contains(gearsweep::durable::HOLD_AFTER_COMMIT_SAYS) {
+            child.kill().unwrap(); // SIGKILL
+            let _ = child.wait();
+            return;
+        }
+        said.push(line);
+    }
+    let _ = child.wait();
+    panic!("{args:?} never committed {name}: {}", said.join("\n"));
+}
+
+/// Time of one uninterrupted run of `args`.
+fn timed(args: &[&str]) -> std::time::Duration {
+    let t = std::time::Instant::now();
+    run_ok(args);
+    t.elapsed()
+}
+
+/// Python with h5py for the whole reads (panics unless GEARSWEEP_SKIP_PYTHON is set).
+fn have_h5py() -> bool {
+    if std::env::var_os("GEARSWEEP_SKIP_PYTHON").is_some() {
+        eprintln!("SKIPPED: GEARSWEEP_SKIP_PYTHON is set; the h5py whole reads were not run");
+        return false;
+    }
+    let ok = Command::new("python3")
+        .args(["-c", "import h5py"])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(ok, "python3 with h5py is needed: run scripts/setup.sh --test (or set GEARSWEEP_SKIP_PYTHON=1 to skip)");
+    true
+}
+
+/// Read `path` whole with h5py; Err with what h5py said.
+fn h5py_reads_whole(path: &Path) -> Result<(), String> {
+    let script = format!("{}/tests/read_whole.py", env!("CARGO_MANIFEST_DIR"));
+    let o = Command::new("python3")
+        .arg(script)
+        .arg(path)
+        .output()
+        .unwrap();
+    if o.status.success() {
+        Ok(())
+    } else {
+        Err(format!("{}{}", stdout(&o), stderr(&o)))
+    }
+}
+
+/// After a kill: the file at `path` is absent, byte for byte `old`, or complete (read whole
+/// by h5py and accepted by `complete`). Returns which.
+fn old_absent_or_complete(
+    path: &Path,
+    old: Option<&[u8]>,
+    complete: &dyn Fn() -> bool,
+    what: &str,
+) -> &'static str {
+    let Ok(bytes) = std::fs::read(path) else {
+        return "absent";
+    };
+    if old == Some(bytes.as_slice()) {
+        return "old";
+    }
+    if let Err(e) = h5py_reads_whole(path) {
+        panic!(
+            "{what}: {} is damaged under its final name: {e}",
+            path.display()
+        );
+    }
+    assert!(
+        complete(),
+        "{what}: {} is not the complete new file",
+        path.display()
+    );
+    "new"
+}
+
+/// A results directory of the 12-unit continuation sweep, with a `results.h5` that lacks
+/// unit 3 (so an incremental reduce has one unit to add). Returns the directory and those
+/// partial bytes.
+fn partially_reduced(tmp: &Path) -> (PathBuf, Vec<u8>) {
+    const BOTH: &str = "name = \"both\"\n[sweep]\nomega_min = 0.5\nomega_max = 2.7\n\
+        omega_step = 0.1\nmode = \"continuation\"\ndirection = \"both\"\nsegment_len = 4\n";
+    let file = write_file(tmp, "both.toml", BOTH);
+    let out = tmp.join("r");
+    let out_s = out.to_str().unwrap();
+    run_ok(&["sweep", &file, "--out", out_s, "--no-plot"]);
+    let aside = tmp.join("unit-3.h5");
+    std::fs::rename(chunk(&out, 3), &aside).unwrap();
+    run_ok(&["reduce", out_s, "--partial"]);
+    std::fs::rename(&aside, chunk(&out, 3)).unwrap();
+    let partial = std::fs::read(out.join("results.h5")).unwrap();
+    (out, partial)
+}
+
+fn results_complete(out: &Path) -> bool {
+    let o = run(&["status", out.to_str().unwrap(), "--verify"], &[]);
+    stdout(&o).contains("results.h5 up to date (12 units merged, read whole)")
+}
+
+#[test]
+fn a_reduce_killed_at_any_instant_leaves_the_old_results_absent_or_the_new() {
+    if !have_h5py() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let (out, partial) = partially_reduced(tmp.path());
+    let out_s = out.to_str().unwrap();
+    let results = out.join("results.h5");
+    let complete = || results_complete(&out);
+    let mut seen = std::collections::BTreeMap::new();
+    let mut landed = 0;
+    for full in [false, true] {
+        let args: Vec<&str> = if full {
+            vec!["reduce", out_s, "--full"]
+        } else {
+            vec!["reduce", out_s]
+        };
+        std::fs::write(&results, &partial).unwrap();
+        let run_time = timed(&args);
+        for k in 0..KILLS {
+            std::fs::write(&results, &partial).unwrap();
+            let (signal, name) = SIGNALS[k % 3];
+            let at = run_time.mul_f64(1.2 * k as f64 / KILLS as f64);
+            landed += usize::from(kill_after(&args, at, signal));
+            let what = format!("reduce (full {full}) killed by {name} at {at:?}");
+            *seen
+                .entry(old_absent_or_complete(
+                    &results,
+                    Some(&partial),
+                    &complete,
+                    &what,
+                ))
+                .or_insert(0) += 1;
+        }
+        // and killed right after the rename, the one instant a timer rarely hits
+        std::fs::write(&results, &partial).unwrap();
+        kill_right_after_commit(&args, "results.h5");
+        let what = format!("reduce (full {full}) killed right after its rename");
+        assert_eq!(
+            old_absent_or_complete(&results, Some(&partial), &complete, &what),
+            "new",
+            "{what}"
+        );
+    }
+    eprintln!(
+        "after {} kills ({landed} during the run): {seen:?}",
+        2 * KILLS
+    );
+    assert!(
+        landed >= KILLS / 2,
+        "most kills came after the end: {landed}"
+    );
+}
+
+#[test]
+fn a_unit_killed_at_any_instant_leaves_no_chunk_or_a_complete_one() {
+    if !have_h5py() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let (out, _) = partially_reduced(tmp.path());
+    let out_s = out.to_str().unwrap();
+    let unit = chunk(&out, 5);
+    let args = ["run-unit", out_s, "--unit", "5"];
+    let complete = || {
+        let o = run(&["status", out_s, "--verify"], &[]);
+        stdout(&o).contains("12 done (verified)")
+    };
+    std::fs::remove_file(&unit).unwrap();
+    let run_time = timed(&args);
+    let mut seen = std::collections::BTreeMap::new();
+    for k in 0..KILLS {
+        let _ = std::fs::remove_file(&unit);
+        let (signal, name) = SIGNALS[k % 3];
+        let at = run_time.mul_f64(1.2 * k as f64 / KILLS as f64);
+        kill_after(&args, at, signal);
+        let what = format!("run-unit killed by {name} at {at:?}");
+        *seen
+            .entry(old_absent_or_complete(&unit, None, &complete, &what))
+            .or_insert(0) += 1;
+    }
+    let _ = std::fs::remove_file(&unit);
+    kill_right_after_commit(&args, "unit-000005.h5");
+    let what = "run-unit killed right after linking its chunk";
+    assert_eq!(old_absent_or_complete(&unit, None, &complete, what), "new");
+    eprintln!("after {KILLS} kills: {seen:?}");
+}
+
+#[test]
+fn a_continuation_killed_at_any_instant_leaves_no_file_or_a_complete_one() {
+    if !have_h5py() {
+        return;
+    }
+    const ONE_DOF: &str = "name = \"one\"\n[dynamics]\nmodel = \"1dof\"\n[sweep]\n\
+        omega_min = 0.70\nomega_max = 0.90\nomega_step = 0.02\n";
+    let tmp = tempfile::tempdir().unwrap();
+    let file = write_file(tmp.path(), "one.toml", ONE_DOF);
+    let out = tmp.path().join("cont");
+    let h5 = out.join("continuation.h5");
+    let args = [
+        "continue",
+        &file,
+        "--from",
+        "0.7",
+        "--to",
+        "0.9",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let run_time = timed(&args);
+    let complete = || {
+        let script = "import h5py,sys; f=h5py.File(sys.argv[1],'r'); \
+            assert f.attrs['format']=='gearsweep-continuation-1' and len(f['branches'])>0";
+        Command::new("python3")
+            .args(["-c", script])
+            .arg(&h5)
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    let mut seen = std::collections::BTreeMap::new();
+    for k in 0..KILLS {
+        let _ = std::fs::remove_file(&h5);
+        let (signal, name) = SIGNALS[k % 3];
+        let at = run_time.mul_f64(1.2 * k as f64 / KILLS as f64);
+        kill_after(&args, at, signal);
+        let what = format!("continue killed by {name} at {at:?}");
+        *seen
+            .entry(old_absent_or_complete(&h5, None, &complete, &what))
+            .or_insert(0) += 1;
+    }
+    let _ = std::fs::remove_file(&h5);
+    kill_right_after_commit(&args, "continuation.h5");
+    let what = "continue killed right after its rename";
+    assert_eq!(old_absent_or_complete(&h5, None, &complete, what), "new");
+    eprintln!("after {KILLS} kills: {seen:?}");
+}
+
+/// `results.h5` with `bytes` flipped at `offset`.
+fn damage(path: &Path, offset: usize, bytes: usize) {
+    let mut b = std::fs::read(path).unwrap();
+    for x in &mut b[offset..offset + bytes] {
+        *x ^= 0x5a;
+    }
+    std::fs::write(path, b).unwrap();
+}
+
+/// Where a byte string first occurs in a file.
+fn find_bytes(path: &Path, what: &[u8]) -> usize {
+    let b = std::fs::read(path).unwrap();
+    b.windows(what.len())
+        .position(|w| w == what)
+        .unwrap_or_else(|| panic!("{} holds no {what:?}", path.display()))
+}
+
+#[test]
+fn a_results_file_damaged_inside_is_reported_and_rebuilt() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (out, _) = partially_reduced(tmp.path());
+    let out_s = out.to_str().unwrap();
+    run_ok(&["reduce", out_s]);
+    let results = out.join("results.h5");
+    let good = tmp.path().join("good.h5");
+    std::fs::copy(&results, &good).unwrap();
+    // the global heap of the string attributes (HDF5's "GCOL" collection), then the middle
+    // of a chunk of deflated Poincaré points
+    let heap = find_bytes(&good, b"GCOL");
+    let points = {
+        let f = hdf5::File::open(&good).unwrap();
+        let c = f.dataset("poincare").unwrap().chunk_info(0).unwrap();
+        (c.addr + c.size / 2) as usize
+    };
+    for (offset, object) in [(heap, "attribute"), (points, "/poincare")] {
+        std::fs::copy(&good, &results).unwrap();
+        damage(&results, offset, 8);
+        let o = run(&["status", out_s, "--verify"], &[]);
+        let said = stdout(&o);
+        assert!(
+            said.contains("is damaged") && said.contains(object),
+            "{said}"
+        );
+        assert!(said.contains("run gearsweep reduce"), "{said}");
+        let r = run(&["reduce", out_s], &[]);
+        assert!(r.status.success(), "{}", stderr(&r));
+        assert!(
+            stderr(&r).contains("rebuilt from the chunks"),
+            "{}",
+            stderr(&r)
+        );
+        assert!(
+            results_complete(&out),
+            "{}",
+            stdout(&run(&["status", out_s, "--verify"], &[]))
+        );
+        assert_same_datasets(&results, &good);
+    }
+}

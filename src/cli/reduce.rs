@@ -27,6 +27,7 @@ pub fn run(args: &ReduceArgs) -> anyhow::Result<()> {
         full: args.full,
     };
     let r = reduce::reduce(&dir, &plan, opts)?;
+    say_rebuilt(&r);
     if !r.skipped.is_empty() {
         eprintln!(
             "{} units not merged{}",
@@ -41,4 +42,11 @@ pub fn run(args: &ReduceArgs) -> anyhow::Result<()> {
         r.total
     );
     Ok(())
+}
+
+/// Say on stderr when a damaged `results.h5` was rebuilt instead of extended.
+pub(crate) fn say_rebuilt(r: &reduce::ReduceSummary) {
+    if let Some(why) = &r.rebuilt {
+        eprintln!("the previous results.h5 was not extended: {why}; rebuilt from the chunks");
+    }
 }

@@ -13,8 +13,8 @@ pub struct StatusArgs {
     #[arg(long)]
     missing: bool,
     /// Read every chunk and check its contents (checksum, Ω values, identity), as `reduce`
-    /// and `--resume` do; without it chunks are only checked for presence and truncation
-    /// (fast: one directory listing).
+    /// and `--resume` do, and read results.h5 whole (every dataset and attribute); without it
+    /// chunks are only checked for presence and truncation (fast: one directory listing).
     #[arg(long)]
     verify: bool,
 }
@@ -57,7 +57,7 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<()> {
         running,
         missing,
         invalid,
-        results_state(&dir, &plan, done)
+        results_state(&dir, &plan, done, args.verify)
     );
     for (u, s) in states.iter().enumerate() {
         match s {
@@ -70,19 +70,32 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<()> {
 }
 
 /// What `results.h5` holds against the chunks: absent, of another sweep, stale (fewer units
-/// merged than are done now, or unreadable) or up to date.
-fn results_state(dir: &crate::sweep::ResultsDir, plan: &crate::sweep::Plan, done: usize) -> String {
+/// merged than are done now, or unreadable), damaged (with `verify`: it opens but cannot be
+/// read whole) or up to date.
+fn results_state(
+    dir: &crate::sweep::ResultsDir,
+    plan: &crate::sweep::Plan,
+    done: usize,
+    verify: bool,
+) -> String {
     let path = dir.results_path();
     if !path.exists() {
         return String::new();
+    }
+    if verify {
+        if let Err(e) = crate::io::verify::verify_h5(&path) {
+            return format!("; {e}: run gearsweep reduce, which rebuilds it");
+        }
     }
     match crate::io::results::read_merge_facts(&path) {
         Ok(f) if f.identity != plan.identity => {
             "; results.h5 is of another sweep or build: run gearsweep reduce".into()
         }
-        Ok(f) if f.units_merged as usize == done => {
-            format!("; results.h5 up to date ({} units merged)", f.units_merged)
-        }
+        Ok(f) if f.units_merged as usize == done => format!(
+            "; results.h5 up to date ({} units merged{})",
+            f.units_merged,
+            if verify { ", read whole" } else { "" }
+        ),
         Ok(f) => format!(
             "; results.h5 is stale ({} units merged, {done} done now): run gearsweep reduce",
             f.units_merged

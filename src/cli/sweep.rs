@@ -80,6 +80,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         },
     );
     let r = reduce::reduce(&dir, &plan, reduce::ReduceOptions::default())?;
+    super::reduce::say_rebuilt(&r);
     println!("results: {}", r.path.display());
     if !args.no_plot {
         let data = crate::io::results::read_bifurcation(&r.path)?;

@@ -177,17 +177,9 @@ pub fn chunk_path(chunks_dir: &Path, unit: usize) -> PathBuf {
 /// Write a chunk atomically to `path`. Returns false if another writer committed the same
 /// unit first (then nothing is changed).
 pub fn write_chunk(path: &Path, data: &ChunkData) -> Result<bool, IoError> {
-    let tmp = super::temp_path(path);
-    let filled = (|| {
-        let file = hdf5::File::create(&tmp).map_err(h5err(&tmp))?;
-        fill_chunk(&file, data, &tmp)?;
-        file.close().map_err(h5err(&tmp))
-    })();
-    if let Err(e) = filled {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e);
-    }
-    super::commit_new(&tmp, path)
+    let pending = super::pending::PendingH5::create(path, super::pending::default_access)?;
+    fill_chunk(pending.file(), data, pending.tmp())?;
+    pending.commit_new(path)
 }
 
 /// The checksum of a chunk's contents: its identity, the coefficients (as stored) and every

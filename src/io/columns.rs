@@ -199,7 +199,7 @@ pub struct Storage {
 }
 
 /// A selection of whole ranges `start..start + count` per dimension.
-fn slab(start: &[usize], count: &[usize]) -> hdf5::Hyperslab {
+pub(super) fn slab(start: &[usize], count: &[usize]) -> hdf5::Hyperslab {
     hdf5::Hyperslab::from(
         start
             .iter()

@@ -18,9 +18,11 @@
 
 use super::chunk::{orbit_columns, ChunkRead};
 use super::columns::{create_dataset, write_block, Column, Storage, Values};
+use super::pending::PendingH5;
 use super::results::{ResultsHeader, RESULTS_FORMAT};
 use super::{attr_num, attr_str, attr_str_list, h5err, read_attr_num, read_attr_str, IoError};
 use crate::mesh::Coefficients;
+use hdf5::file::FileAccessBuilder;
 use std::path::{Path, PathBuf};
 
 /// Target size of an HDF5 chunk along Ω, bytes (uncompressed).
@@ -31,16 +33,9 @@ pub const CHUNK_BYTES: usize = 64 * 1024;
 /// the reducer's memory).
 pub const CHUNK_CACHE_BYTES: usize = 4 * CHUNK_BYTES;
 
-/// Open or create the results file with the merge's chunk cache.
-fn open_file(path: &Path, create: bool) -> Result<hdf5::File, IoError> {
-    let mut b = hdf5::File::with_options();
-    b.with_fapl(|p| p.chunk_cache(521, CHUNK_CACHE_BYTES, 0.75));
-    if create {
-        b.create(path)
-    } else {
-        b.open_rw(path)
-    }
-    .map_err(h5err(path))
+/// The merge's chunk cache on the results file's access list.
+fn merge_cache(p: &mut FileAccessBuilder) -> &mut FileAccessBuilder {
+    p.chunk_cache(521, CHUNK_CACHE_BYTES, 0.75)
 }
 
 /// Deflate level of the results datasets.
@@ -60,7 +55,8 @@ pub struct ResultsWriter {
     header: ResultsHeader,
     path: PathBuf,
     tmp: PathBuf,
-    file: Option<hdf5::File>,
+    /// The file, until committed (or dropped, which removes it).
+    file: Option<PendingH5>,
     records: Vec<Record>,
     coefficients: Vec<Option<Coefficients>>,
     merged: Vec<bool>,
@@ -68,16 +64,9 @@ pub struct ResultsWriter {
     width: usize,
     /// Copied from a previous merge (its dimension scales must be redone).
     resumed: bool,
+    /// A unit was added or forgotten since the file was opened.
+    changed: bool,
     wall_seconds: f64,
-}
-
-impl Drop for ResultsWriter {
-    fn drop(&mut self) {
-        // not finished: the temporary goes (close the file first)
-        if self.file.take().is_some() {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
-    }
 }
 
 /// The record datasets' names, types and row shapes (the chunk columns but `omega`), the
@@ -123,8 +112,8 @@ fn storage(lead: [usize; 3], row: &[usize], like: &Values, growable: bool) -> St
 impl ResultsWriter {
     /// A new, empty results file for `header`, to be committed at `path`.
     pub fn create(path: &Path, header: ResultsHeader) -> Result<ResultsWriter, IoError> {
-        let tmp = super::temp_path(path);
-        let file = open_file(&tmp, true)?;
+        let file = PendingH5::create(path, merge_cache)?;
+        let tmp = file.tmp().to_path_buf();
         let mut w = ResultsWriter {
             coefficients: vec![None; header.grid_labels.len()],
             merged: vec![false; header.units_total],
@@ -135,6 +124,7 @@ impl ResultsWriter {
             records: Vec::new(),
             width: 0,
             resumed: false,
+            changed: true,
             wall_seconds: 0.0,
         };
         w.create_layout()?;
@@ -147,9 +137,8 @@ impl ResultsWriter {
         if !path.exists() || !same_sweep(path, &header).unwrap_or(false) {
             return Ok(None);
         }
-        let tmp = super::temp_path(path);
-        std::fs::copy(path, &tmp).map_err(super::fserr(&tmp))?;
-        let file = open_file(&tmp, false)?;
+        let file = PendingH5::copy_of(path, path, merge_cache)?;
+        let tmp = file.tmp().to_path_buf();
         let mut w = ResultsWriter {
             coefficients: vec![None; header.grid_labels.len()],
             merged: vec![false; header.units_total],
@@ -160,6 +149,7 @@ impl ResultsWriter {
             records: Vec::new(),
             width: 0,
             resumed: true,
+            changed: false,
             wall_seconds: 0.0,
         };
         w.reopen_layout()?;
@@ -167,7 +157,7 @@ impl ResultsWriter {
     }
 
     fn file(&self) -> &hdf5::File {
-        self.file.as_ref().expect("open until finished")
+        self.file.as_ref().expect("open until finished").file()
     }
 
     fn lead(&self) -> [usize; 3] {
@@ -249,6 +239,7 @@ impl ResultsWriter {
     /// until a chunk replaces them).
     pub fn forget(&mut self, unit: usize) {
         if let Some(m) = self.merged.get_mut(unit) {
+            self.changed |= *m;
             *m = false;
         }
     }
@@ -287,6 +278,7 @@ impl ResultsWriter {
         }
         self.coefficients[chunk.meta.grid] = Some(chunk.coefficients.clone());
         self.merged[unit] = true;
+        self.changed = true;
         self.wall_seconds += chunk.wall_seconds;
         Ok(())
     }
@@ -338,7 +330,24 @@ impl ResultsWriter {
     /// Write what changes with every merge — attributes of progress, which units are in,
     /// the coefficients — then commit the file under its final name. Returns the units
     /// merged in all.
+    /// A file copied from a previous merge to which nothing was added or removed is not
+    /// written again: the previous one stays as it is (HDF5 does not reuse the space that
+    /// rewritten attributes and datasets free, so every rewrite would grow the file).
     pub fn finish(mut self) -> Result<usize, IoError> {
+        let merged = self.merged.iter().filter(|m| **m).count();
+        if !self.changed {
+            return Ok(merged);
+        }
+        self.write_final()?;
+        self.records.clear();
+        let pending = self.file.take().expect("open until finished");
+        pending.commit(&self.path)?;
+        Ok(merged)
+    }
+
+    /// Everything [`ResultsWriter::finish`] writes before the commit (every handle it opens
+    /// is closed when it returns).
+    fn write_final(&mut self) -> Result<(), IoError> {
         let (file, tmp) = (self.file().clone(), self.tmp.clone());
         // the Poincaré record is as long as the longest merged one
         if let Some(r) = self.records.iter_mut().find(|r| r.name == "poincare") {
@@ -368,12 +377,7 @@ impl ResultsWriter {
         Column::new("units_merged_mask", mask.len(), &[], Values::U8(mask)).write(&file, &tmp)?;
         self.write_coefficients(&file, &tmp)?;
         let h = &self.header;
-        super::dims::attach_all(&file, &h.branches, &h.grid_keys, &tmp)?;
-        self.records.clear();
-        let f = self.file.take().expect("open until finished");
-        f.close().map_err(h5err(&tmp))?;
-        super::commit(&tmp, &self.path)?;
-        Ok(merged)
+        super::dims::attach_all(&file, &h.branches, &h.grid_keys, &tmp)
     }
 
     fn write_coefficients(&self, file: &hdf5::File, path: &Path) -> Result<(), IoError> {

@@ -16,11 +16,12 @@ pub mod columns;
 pub mod continuation;
 pub mod dims;
 pub mod merge;
+pub mod pending;
 pub mod records;
 pub mod results;
 pub mod storage;
+pub mod verify;
 
-use std::fs;
 use std::path::Path;
 
 /// Errors of file input/output, each naming the file.
@@ -48,6 +49,16 @@ pub enum IoError {
         /// File.
         path: String,
         /// What is wrong.
+        message: String,
+    },
+    /// A file opens but one of its objects cannot be read: the file is damaged.
+    #[error("{path} is damaged: {object} cannot be read ({message})")]
+    Damaged {
+        /// File.
+        path: String,
+        /// The group, dataset or attribute that failed.
+        object: String,
+        /// What the library said.
         message: String,
     },
     /// JSON encoding or decoding failed.
@@ -95,22 +106,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
 }
 
 /// Write an HDF5 file atomically: `fill` writes into a file created at a temporary path;
-/// when it returns, the file is closed, fsynced and renamed to `path`.
+/// when it returns, the file is closed for good, fsynced and renamed to `path`
+/// ([`pending::PendingH5`]).
 pub fn write_h5_atomic<F>(path: &Path, fill: F) -> Result<(), IoError>
 where
     F: FnOnce(&hdf5::File, &Path) -> Result<(), IoError>,
 {
-    let tmp = temp_path(path);
-    let result = (|| {
-        let file = hdf5::File::create(&tmp).map_err(h5err(&tmp))?;
-        fill(&file, &tmp)?;
-        file.close().map_err(h5err(&tmp))
-    })();
-    if let Err(e) = result {
-        let _ = fs::remove_file(&tmp);
-        return Err(e);
-    }
-    commit(&tmp, path)
+    let pending = pending::PendingH5::create(path, pending::default_access)?;
+    fill(pending.file(), pending.tmp())?;
+    pending.commit(path)
 }
 
 /// Remove attribute `name` of `loc` if it exists (so that writing it again replaces it).

@@ -19,6 +19,9 @@ pub struct ReduceSummary {
     pub total: usize,
     /// Units not merged, with the reason (no chunk, or why it did not validate).
     pub skipped: Vec<(usize, String)>,
+    /// Why the `results.h5` that was there could not be extended and was rebuilt from the
+    /// chunks instead (it opens but cannot be read whole), if so.
+    pub rebuilt: Option<String>,
 }
 
 /// How to merge.
@@ -34,7 +37,8 @@ pub struct ReduceOptions {
 /// never re-read here, so a plan file written meanwhile by another process changes nothing).
 /// Each chunk is read (and so validated) once and streamed into the file; the chunks of one
 /// grid point must carry the same coefficients. An existing `results.h5` of this sweep is
-/// extended with the units it lacks (unless `full`). Refuses an incomplete sweep, with the
+/// extended with the units it lacks (unless `full`), if it reads whole; a damaged one is
+/// rebuilt from the chunks ([`ReduceSummary::rebuilt`] says why). Refuses an incomplete sweep, with the
 /// reasons, unless `partial`.
 pub fn reduce(
     dir: &ResultsDir,
@@ -45,7 +49,12 @@ pub fn reduce(
     let _reducer = dir.lock_reducer()?;
     dir.remove_stale_result_temps();
     let path = dir.results_path();
+    let mut rebuilt = None;
     let previous = if opts.full {
+        None
+    } else if let Err(e) = readable_whole(&path) {
+        // never copy a damaged file: every unit is merged again from its chunk
+        rebuilt = Some(e.to_string());
         None
     } else {
         ResultsWriter::resume(&path, header(plan))?
@@ -100,7 +109,16 @@ pub fn reduce(
         merged,
         total: plan.units.len(),
         skipped,
+        rebuilt,
     })
+}
+
+/// Ok when there is no file at `path`, or it reads whole ([`crate::io::verify::verify_h5`]).
+fn readable_whole(path: &std::path::Path) -> Result<(), crate::io::IoError> {
+    if path.exists() {
+        crate::io::verify::verify_h5(path)?;
+    }
+    Ok(())
 }
 
 /// The first few reasons, one per line, for messages.
