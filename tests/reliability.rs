@@ -765,6 +765,60 @@ fn results_complete(out: &Path) -> bool {
     stdout(&o).contains("results.h5 up to date (12 units merged, read whole)")
 }
 
+/// The file one command commits, and what it is before each run of the command.
+struct Committed<'a> {
+    /// The file.
+    path: &'a Path,
+    /// Its bytes before each run (None: absent).
+    old: Option<&'a [u8]>,
+    /// Whether the file there now is the complete new one (after h5py has read it whole).
+    complete: &'a dyn Fn() -> bool,
+}
+
+impl Committed<'_> {
+    /// Put the file back as it was before the command.
+    fn reset(&self) {
+        match self.old {
+            Some(b) => std::fs::write(self.path, b).unwrap(),
+            None => {
+                let _ = std::fs::remove_file(self.path);
+            }
+        }
+    }
+}
+
+/// Kill `args` at [`KILLS`] instants spread over an uninterrupted run (cycling through the
+/// signals), then right after its commit of `file`; after each kill the file must be old,
+/// absent or complete. Returns the kills that landed while it ran.
+fn kill_series(args: &[&str], file: &Committed, name: &str) -> usize {
+    // the shortest of three uninterrupted runs (the first may pay for a cold page cache)
+    let run_time = (0..3)
+        .map(|_| {
+            file.reset();
+            timed(args)
+        })
+        .min()
+        .unwrap();
+    let (mut seen, mut landed) = (std::collections::BTreeMap::new(), 0);
+    for k in 0..KILLS {
+        file.reset();
+        let (signal, sig) = SIGNALS[k % 3];
+        let at = run_time.mul_f64(1.2 * k as f64 / KILLS as f64);
+        landed += usize::from(kill_after(args, at, signal));
+        let what = format!("{args:?} killed by {sig} at {at:?}");
+        let state = old_absent_or_complete(file.path, file.old, file.complete, &what);
+        *seen.entry(state).or_insert(0) += 1;
+    }
+    // and right after the rename, the one instant a timer rarely hits
+    file.reset();
+    kill_right_after_commit(args, name);
+    let what = format!("{args:?} killed right after its commit");
+    let state = old_absent_or_complete(file.path, file.old, file.complete, &what);
+    assert_eq!(state, "new", "{what}");
+    eprintln!("{args:?}: {KILLS} kills, {landed} during the run: {seen:?}");
+    landed
+}
+
 #[test]
 fn a_reduce_killed_at_any_instant_leaves_the_old_results_absent_or_the_new() {
     if !have_h5py() {
@@ -774,50 +828,14 @@ fn a_reduce_killed_at_any_instant_leaves_the_old_results_absent_or_the_new() {
     let (out, partial) = partially_reduced(tmp.path());
     let out_s = out.to_str().unwrap();
     let results = out.join("results.h5");
-    let complete = || results_complete(&out);
-    let mut seen = std::collections::BTreeMap::new();
-    let mut landed = 0;
-    for full in [false, true] {
-        let args: Vec<&str> = if full {
-            vec!["reduce", out_s, "--full"]
-        } else {
-            vec!["reduce", out_s]
-        };
-        std::fs::write(&results, &partial).unwrap();
-        let run_time = timed(&args);
-        for k in 0..KILLS {
-            std::fs::write(&results, &partial).unwrap();
-            let (signal, name) = SIGNALS[k % 3];
-            let at = run_time.mul_f64(1.2 * k as f64 / KILLS as f64);
-            landed += usize::from(kill_after(&args, at, signal));
-            let what = format!("reduce (full {full}) killed by {name} at {at:?}");
-            *seen
-                .entry(old_absent_or_complete(
-                    &results,
-                    Some(&partial),
-                    &complete,
-                    &what,
-                ))
-                .or_insert(0) += 1;
-        }
-        // and killed right after the rename, the one instant a timer rarely hits
-        std::fs::write(&results, &partial).unwrap();
-        kill_right_after_commit(&args, "results.h5");
-        let what = format!("reduce (full {full}) killed right after its rename");
-        assert_eq!(
-            old_absent_or_complete(&results, Some(&partial), &complete, &what),
-            "new",
-            "{what}"
-        );
-    }
-    eprintln!(
-        "after {} kills ({landed} during the run): {seen:?}",
-        2 * KILLS
-    );
-    assert!(
-        landed >= KILLS / 2,
-        "most kills came after the end: {landed}"
-    );
+    let file = Committed {
+        path: &results,
+        old: Some(&partial),
+        complete: &|| results_complete(&out),
+    };
+    let landed = kill_series(&["reduce", out_s], &file, "results.h5")
+        + kill_series(&["reduce", out_s, "--full"], &file, "results.h5");
+    assert!(landed >= KILLS, "most kills came after the end: {landed}");
 }
 
 #[test]
@@ -829,29 +847,14 @@ fn a_unit_killed_at_any_instant_leaves_no_chunk_or_a_complete_one() {
     let (out, _) = partially_reduced(tmp.path());
     let out_s = out.to_str().unwrap();
     let unit = chunk(&out, 5);
-    let args = ["run-unit", out_s, "--unit", "5"];
-    let complete = || {
-        let o = run(&["status", out_s, "--verify"], &[]);
-        stdout(&o).contains("12 done (verified)")
+    let file = Committed {
+        path: &unit,
+        old: None,
+        complete: &|| {
+            stdout(&run(&["status", out_s, "--verify"], &[])).contains("12 done (verified)")
+        },
     };
-    std::fs::remove_file(&unit).unwrap();
-    let run_time = timed(&args);
-    let mut seen = std::collections::BTreeMap::new();
-    for k in 0..KILLS {
-        let _ = std::fs::remove_file(&unit);
-        let (signal, name) = SIGNALS[k % 3];
-        let at = run_time.mul_f64(1.2 * k as f64 / KILLS as f64);
-        kill_after(&args, at, signal);
-        let what = format!("run-unit killed by {name} at {at:?}");
-        *seen
-            .entry(old_absent_or_complete(&unit, None, &complete, &what))
-            .or_insert(0) += 1;
-    }
-    let _ = std::fs::remove_file(&unit);
-    kill_right_after_commit(&args, "unit-000005.h5");
-    let what = "run-unit killed right after linking its chunk";
-    assert_eq!(old_absent_or_complete(&unit, None, &complete, what), "new");
-    eprintln!("after {KILLS} kills: {seen:?}");
+    kill_series(&["run-unit", out_s, "--unit", "5"], &file, "unit-000005.h5");
 }
 
 #[test]
@@ -862,20 +865,9 @@ fn a_continuation_killed_at_any_instant_leaves_no_file_or_a_complete_one() {
     const ONE_DOF: &str = "name = \"one\"\n[dynamics]\nmodel = \"1dof\"\n[sweep]\n\
         omega_min = 0.70\nomega_max = 0.90\nomega_step = 0.02\n";
     let tmp = tempfile::tempdir().unwrap();
-    let file = write_file(tmp.path(), "one.toml", ONE_DOF);
+    let sweep = write_file(tmp.path(), "one.toml", ONE_DOF);
     let out = tmp.path().join("cont");
     let h5 = out.join("continuation.h5");
-    let args = [
-        "continue",
-        &file,
-        "--from",
-        "0.7",
-        "--to",
-        "0.9",
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    let run_time = timed(&args);
     let complete = || {
         let script = "import h5py,sys; f=h5py.File(sys.argv[1],'r'); \
             assert f.attrs['format']=='gearsweep-continuation-1' and len(f['branches'])>0";
@@ -885,22 +877,22 @@ fn a_continuation_killed_at_any_instant_leaves_no_file_or_a_complete_one() {
             .status()
             .is_ok_and(|s| s.success())
     };
-    let mut seen = std::collections::BTreeMap::new();
-    for k in 0..KILLS {
-        let _ = std::fs::remove_file(&h5);
-        let (signal, name) = SIGNALS[k % 3];
-        let at = run_time.mul_f64(1.2 * k as f64 / KILLS as f64);
-        kill_after(&args, at, signal);
-        let what = format!("continue killed by {name} at {at:?}");
-        *seen
-            .entry(old_absent_or_complete(&h5, None, &complete, &what))
-            .or_insert(0) += 1;
-    }
-    let _ = std::fs::remove_file(&h5);
-    kill_right_after_commit(&args, "continuation.h5");
-    let what = "continue killed right after its rename";
-    assert_eq!(old_absent_or_complete(&h5, None, &complete, what), "new");
-    eprintln!("after {KILLS} kills: {seen:?}");
+    let file = Committed {
+        path: &h5,
+        old: None,
+        complete: &complete,
+    };
+    let args = [
+        "continue",
+        &sweep,
+        "--from",
+        "0.7",
+        "--to",
+        "0.9",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    kill_series(&args, &file, "continuation.h5");
 }
 
 /// `results.h5` with `bytes` flipped at `offset`.
