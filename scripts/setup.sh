@@ -46,7 +46,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ "$want_test" = 1 ]; then
-  # numpy + h5py (tests/results_h5py.rs), xarray + h5netcdf (tests/results_xarray.rs, the
+  # numpy + h5py (tests/cli/results_h5py.rs), xarray + h5netcdf (tests/cli/results_xarray.rs, the
   # netCDF-4 dimension scales): the packages a user reads results with
   if ! python3 -c 'import h5py, numpy, xarray, h5netcdf' >/dev/null 2>&1; then
     if ! command -v python3 >/dev/null 2>&1; then

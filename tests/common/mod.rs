@@ -29,6 +29,60 @@ pub fn run_ok(args: &[&str]) -> Output {
     out
 }
 
+/// Run a prepared gearsweep command; panic with its stderr if it fails.
+pub fn succeeds(cmd: &mut Command) -> Output {
+    let out = cmd.output().expect("spawn gearsweep");
+    assert!(
+        out.status.success(),
+        "gearsweep failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Whether python3 with `modules` (comma-separated) is there for the tests that read files
+/// as users do: false, saying SKIPPED, when GEARSWEEP_SKIP_PYTHON is set; a panic with the
+/// command to run when it is missing (`scripts/setup.sh --test` installs it).
+pub fn python_with(modules: &str) -> bool {
+    if std::env::var_os("GEARSWEEP_SKIP_PYTHON").is_some() {
+        eprintln!(
+            "SKIPPED: GEARSWEEP_SKIP_PYTHON is set; the Python read-back ({modules}) was not run"
+        );
+        return false;
+    }
+    let have = Command::new("python3")
+        .args(["-c", &format!("import {modules}")])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(
+        have,
+        "python3 with {modules} is needed: run scripts/setup.sh --test (or set GEARSWEEP_SKIP_PYTHON=1 to skip)"
+    );
+    true
+}
+
+/// Run the Python script `tests/<script>` with `args`; panic with what it printed if it fails.
+pub fn python_script_ok(script: &str, args: &[&str]) -> Output {
+    let path = format!("{}/tests/{script}", env!("CARGO_MANIFEST_DIR"));
+    let out = Command::new("python3")
+        .arg(&path)
+        .args(args)
+        .output()
+        .expect("spawn python3");
+    assert!(
+        out.status.success(),
+        "{script} failed:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// The results layout document the read-back scripts check files against.
+pub fn layout_doc() -> String {
+    format!("{}/docs/results-layout.md", env!("CARGO_MANIFEST_DIR"))
+}
+
 /// Write `text` to `dir/name` and return the path as a string.
 pub fn write_file(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);

@@ -1,9 +1,7 @@
 //! The TEHL chain over one mesh period (issue 6): stiffness in series with the film,
 //! friction sign at the pitch point, fits, variants, the cache, and a sweep driven by it.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use gearsweep::config::{SweepFile, Variant};
 use gearsweep::mesh::{chain, Coefficients};
 use std::sync::OnceLock;
@@ -325,6 +323,7 @@ fn a_failed_tehl_solve_names_its_contact() {
 /// about 60 m/s) runs, on a coarse table (3 points per side, one load, 97 grid nodes) to keep
 /// the test short; its mean stiffness is below the 555.56 r/min value (a thicker, softer film).
 #[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
 fn the_thermal_chain_runs_at_the_top_of_the_seed_omega_range() {
     use gearsweep::mesh::speed::rpm_at;
     // the coarse table interpolates ΔT to about 20 % here (measured 0.21): its check is

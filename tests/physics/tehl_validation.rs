@@ -10,7 +10,7 @@
 use gearsweep::config::{LubricantConfig, SolidTemperature, SolidsConfig, TehlConfig};
 use gearsweep::tehl::reference::{
     blok_flash, gupta_factor, inlet_benchmark_cases, murch_wilson_factor, thermal_cases,
-    thermal_loading, BLOK_FACTOR, ROLLING_REDUCTION_BAND, SLIDING_OVER_GUPTA,
+    thermal_loading, ThermalCase, BLOK_FACTOR, ROLLING_REDUCTION_BAND, SLIDING_OVER_GUPTA,
 };
 use gearsweep::tehl::{FilmSolution, LineContact, LineSolver, Lubricant};
 
@@ -31,15 +31,42 @@ fn rolling_fraction(phi: f64, l_t: f64) -> f64 {
 }
 
 #[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
 fn the_envelope_grid_against_the_reference_factors() {
+    let cases = thermal_cases();
+    assert!(cases.len() >= 40);
+    check_envelope(&cases);
+}
+
+/// The fast tier's share of the grid: rolling at 1 m/s (Murch–Wilson), sliding at 3 m/s at both
+/// loads (Gupta, Blok), the heat budget of each.
+#[test]
+fn three_contacts_of_the_envelope_grid_against_the_reference_factors() {
+    let pick = |w: f64, r: f64, u_e: f64, sr: f64| {
+        let c = |x: &ThermalCase| {
+            let k = x.contact;
+            k.load_n_per_m == w && k.radius_m == r && k.u_e == u_e && k.slide_roll() == sr
+        };
+        *thermal_cases()
+            .iter()
+            .find(|x| c(x))
+            .expect("a case of the grid")
+    };
+    check_envelope(&[
+        pick(300e3, 0.015, 1.0, 0.0),
+        pick(300e3, 0.03, 3.0, 0.5),
+        pick(1200e3, 0.015, 3.0, 1.0),
+    ]);
+}
+
+/// Every check of the grid on `cases`, and the ranges it saw.
+fn check_envelope(cases: &[ThermalCase]) {
     let lub = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
     let solids = SolidsConfig::default();
     let mut s = LineSolver::new(&TehlConfig::default());
-    let cases = thermal_cases();
-    assert!(cases.len() >= 40);
     let (mut rolling, mut sliding, mut blok, mut worst_balance) =
         (Vec::new(), Vec::new(), Vec::new(), 0.0f64);
-    for case in &cases {
+    for case in cases {
         let c = case.contact;
         let (iso, th) = pair(&mut s, &c, &lub);
         let sr = c.slide_roll();
@@ -114,6 +141,7 @@ fn the_envelope_grid_against_the_reference_factors() {
 /// At L_T ≥ 2 sliding thins the central film (Gupta's φ_T falls with SR; measured 10–15 %
 /// from the rolling value at SR = 1), not only the minimum film.
 #[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
 fn sliding_thins_the_central_film_at_high_thermal_loading() {
     let lub = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
     let mut s = LineSolver::new(&TehlConfig::default());
@@ -137,8 +165,21 @@ fn sliding_thins_the_central_film_at_high_thermal_loading() {
 /// measured (1 − φ)/(1 − φ_MW) = 0.37, 0.72, 0.83 at L_T = 0.2, 2.3, 9.1, held to the rolling
 /// band; the heat budget closes.
 #[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
 fn newtonian_inlet_benchmark() {
-    let (cases, cfg) = inlet_benchmark_cases();
+    check_inlet(usize::MAX);
+}
+
+/// The two slower of the inlet benchmark's three contacts (the fast tier's share).
+#[test]
+fn newtonian_inlet_benchmark_at_its_two_lower_speeds() {
+    check_inlet(2);
+}
+
+/// The first `n` contacts of the inlet benchmark (in the order of speed).
+fn check_inlet(n: usize) {
+    let (mut cases, cfg) = inlet_benchmark_cases();
+    cases.truncate(n);
     let lub = Lubricant::new(&cfg, &SolidsConfig::default());
     assert!((lub.beta_star() / 0.04 - 1.0).abs() < 1e-12);
     let settings = TehlConfig {

@@ -6,9 +6,7 @@
 //! sets GEARSWEEP_EXPECT_SLURM=1, so a missing SLURM fails there). Elsewhere, without SLURM,
 //! the test prints that it was skipped.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::process::Command;
 use std::time::{Duration, Instant};
 

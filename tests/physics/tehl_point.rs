@@ -8,9 +8,7 @@
 //! solution (thermal, CLI). Measured cost on the 2-core machine: about a minute
 //! for the whole file in `cargo test --release`.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use gearsweep::config::{LubricantConfig, Rheology, SolidsConfig, TehlConfig};
 use gearsweep::tehl::reference::{
     hamrock_dowson, nijenbanning, point_groups, point_heavy_case, point_isothermal_cases,

@@ -1,9 +1,7 @@
 //! `gearsweep tehl line` as a user runs it: the JSON keys, the figure, a clear non-zero exit
 //! when the solve does not converge, one-line errors naming the key.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 
 const STUDY: [&str; 10] = [
     "tehl",
@@ -20,12 +18,7 @@ const STUDY: [&str; 10] = [
 
 #[test]
 fn json_has_the_stable_keys() {
-    let out = gearsweep().args(STUDY).arg("--json").output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = succeeds(gearsweep().args(STUDY).arg("--json"));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
         "p_max_gpa",
@@ -79,15 +72,10 @@ fn isothermal_newtonian_with_lubricant_flags_and_a_file() {
 fn plot_writes_a_png() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("tehl.png");
-    let out = gearsweep()
-        .args(STUDY)
-        .args(["--plot", png.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeeds(
+        gearsweep()
+            .args(STUDY)
+            .args(["--plot", png.to_str().unwrap()]),
     );
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");

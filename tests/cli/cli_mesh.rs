@@ -1,20 +1,10 @@
 //! `gearsweep mesh` as a user runs it: JSON keys, the figure, and one-line errors.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 
 #[test]
 fn mesh_json_has_the_stable_keys() {
-    let out = gearsweep()
-        .args(["mesh", &seed(), "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = succeeds(gearsweep().args(["mesh", &seed(), "--json"]));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
         "eps_alpha",
@@ -52,15 +42,7 @@ fn mesh_json_has_the_stable_keys() {
 fn mesh_plot_writes_a_png() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("mesh.png");
-    let out = gearsweep()
-        .args(["mesh", &seed(), "--plot", png.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeds(gearsweep().args(["mesh", &seed(), "--plot", png.to_str().unwrap()]));
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     assert!(bytes.len() > 20_000, "suspiciously small figure");

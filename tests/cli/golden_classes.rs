@@ -5,9 +5,7 @@
 //! GEARSWEEP_UPDATE_GOLDEN=1 to rewrite the files after an intended change (and say why in the
 //! commit): a class that flips on round-off is the thing this test is there to show.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use gearsweep::config::SweepFile;
 use gearsweep::mesh::Coefficients;
 use std::path::{Path, PathBuf};
@@ -40,6 +38,7 @@ fn update() -> bool {
 }
 
 #[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
 fn the_class_of_every_omega_of_one_fm_010_branch_is_pinned() {
     let tmp = tempfile::tempdir().unwrap();
     let file = write_file(tmp.path(), "g.toml", BRANCH);
@@ -67,7 +66,7 @@ fn the_class_of_every_omega_of_one_fm_010_branch_is_pinned() {
         .collect();
     let path = golden("classes-fm010-up.txt");
     if update() {
-        let head = "# class of every Ω: seed model, tooth-only, f_m = 0.10, continuation up (tests/golden_classes.rs)\n";
+        let head = "# class of every Ω: seed model, tooth-only, f_m = 0.10, continuation up (tests/cli/golden_classes.rs)\n";
         std::fs::write(&path, format!("{head}{}\n", lines.join("\n"))).unwrap();
         eprintln!("golden file rewritten: {}", path.display());
         return;

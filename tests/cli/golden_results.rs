@@ -3,9 +3,7 @@
 //! It guards the physics against unintended change; set GEARSWEEP_UPDATE_GOLDEN=1 to rewrite
 //! the golden file after an intended one (and say why in the commit).
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::Path;
 
 const SMALL: &str = r#"

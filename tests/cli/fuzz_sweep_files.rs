@@ -4,9 +4,7 @@
 //! exit code 2 and a message naming the key (or its table, for an unknown key); never a panic
 //! (exit 101) or another failure.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::Path;
 
 /// Leaf keys of a TOML tree (dotted), with their values.
@@ -109,13 +107,35 @@ fn check(dir: &Path, file_name: &str, tree: &toml::Table, key: &str, what: &str)
 }
 
 #[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
 fn mutated_sweep_files_never_panic_and_name_the_key() {
+    let (tried, refused) = fuzz(&|_| true);
+    assert!(tried > 500, "only {tried} mutations");
+    assert!(
+        refused * 2 > tried,
+        "only {refused} of {tried} mutations refused"
+    );
+}
+
+/// The fast tier's share: every mutation of the seed sweep file.
+#[test]
+fn the_mutated_seed_file_never_panics_and_names_the_key() {
+    let (tried, refused) = fuzz(&|name| name == "seed.toml");
+    assert!(tried > 40, "only {tried} mutations");
+    assert!(refused > 0);
+}
+
+/// Mutate every key of the shipped sweep files whose names `which` keeps; (tried, refused).
+fn fuzz(which: &dyn Fn(&str) -> bool) -> (usize, usize) {
     let dir = tempfile::tempdir().unwrap();
     let sweeps = Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps");
     let (mut tried, mut refused) = (0, 0);
     for entry in std::fs::read_dir(&sweeps).unwrap().flatten() {
         let p = entry.path();
         if p.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        if !which(&p.file_name().unwrap().to_string_lossy()) {
             continue;
         }
         let file_name = p.file_name().unwrap().to_string_lossy().to_string();
@@ -175,10 +195,6 @@ fn mutated_sweep_files_never_panic_and_name_the_key() {
             }
         }
     }
-    assert!(tried > 500, "only {tried} mutations");
-    assert!(
-        refused * 2 > tried,
-        "only {refused} of {tried} mutations refused"
-    );
     eprintln!("{refused} of {tried} mutations refused with the key named, none panicked");
+    (tried, refused)
 }

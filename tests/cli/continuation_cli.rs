@@ -2,9 +2,7 @@
 //! back with h5py against docs/results-layout.md, the figure over a sweep's Poincaré points,
 //! one-line errors; and `sweep.mode = "shooting"` against `continuation` on a small sweep.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 
 const ONE_DOF: &str = "name = \"one\"\n[dynamics]\nmodel = \"1dof\"\n[sweep]\nomega_min = 0.70\n\
     omega_max = 0.90\nomega_step = 0.02\nmode = \"MODE\"\ndirection = \"both\"\nsegment_len = 11\n";
@@ -63,25 +61,12 @@ fn continue_json_h5_and_figure() {
     let bytes = std::fs::read(&png).unwrap();
     assert!(bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"));
     let h5 = out.join("continuation.h5");
-    if std::env::var_os("GEARSWEEP_SKIP_PYTHON").is_some() {
-        eprintln!("SKIPPED: GEARSWEEP_SKIP_PYTHON is set; the h5py read-back was not run");
+    if !python_with("h5py, numpy") {
         return;
     }
-    let root = env!("CARGO_MANIFEST_DIR");
-    let py = std::process::Command::new("python3")
-        .args([
-            &format!("{root}/tests/read_continuation.py"),
-            h5.to_str().unwrap(),
-            &format!("{root}/docs/results-layout.md"),
-            "1",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        py.status.success(),
-        "h5py check failed:\n{}{}",
-        String::from_utf8_lossy(&py.stdout),
-        String::from_utf8_lossy(&py.stderr)
+    python_script_ok(
+        "read_continuation.py",
+        &[h5.to_str().unwrap(), &layout_doc(), "1"],
     );
 }
 

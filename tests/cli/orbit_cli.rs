@@ -1,21 +1,11 @@
 //! `gearsweep orbit` and `gearsweep bench` as a user runs them: the stable JSON keys, the
 //! four figures, one-line errors naming the dotted key.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 
 #[test]
 fn orbit_json_has_the_stable_keys() {
-    let out = gearsweep()
-        .args(["orbit", &seed(), "--omega", "1.2", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = succeeds(gearsweep().args(["orbit", &seed(), "--omega", "1.2", "--json"]));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
         "omega",

@@ -2,9 +2,7 @@
 //! failed before the fix. Builds are played with `GEARSWEEP_BUILD_ID` (the build identity
 //! that keys caches and sweep identities).
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
@@ -685,20 +683,6 @@ fn timed(args: &[&str]) -> std::time::Duration {
     t.elapsed()
 }
 
-/// Python with h5py for the whole reads (panics unless GEARSWEEP_SKIP_PYTHON is set).
-fn have_h5py() -> bool {
-    if std::env::var_os("GEARSWEEP_SKIP_PYTHON").is_some() {
-        eprintln!("SKIPPED: GEARSWEEP_SKIP_PYTHON is set; the h5py whole reads were not run");
-        return false;
-    }
-    let ok = Command::new("python3")
-        .args(["-c", "import h5py"])
-        .status()
-        .is_ok_and(|s| s.success());
-    assert!(ok, "python3 with h5py is needed: run scripts/setup.sh --test (or set GEARSWEEP_SKIP_PYTHON=1 to skip)");
-    true
-}
-
 /// Read `path` whole with h5py; Err with what h5py said.
 fn h5py_reads_whole(path: &Path) -> Result<(), String> {
     let script = format!("{}/tests/read_whole.py", env!("CARGO_MANIFEST_DIR"));
@@ -821,7 +805,7 @@ fn kill_series(args: &[&str], file: &Committed, name: &str) -> usize {
 
 #[test]
 fn a_reduce_killed_at_any_instant_leaves_the_old_results_absent_or_the_new() {
-    if !have_h5py() {
+    if !python_with("h5py") {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
@@ -840,7 +824,7 @@ fn a_reduce_killed_at_any_instant_leaves_the_old_results_absent_or_the_new() {
 
 #[test]
 fn a_unit_killed_at_any_instant_leaves_no_chunk_or_a_complete_one() {
-    if !have_h5py() {
+    if !python_with("h5py") {
         return;
     }
     let tmp = tempfile::tempdir().unwrap();
@@ -859,7 +843,7 @@ fn a_unit_killed_at_any_instant_leaves_no_chunk_or_a_complete_one() {
 
 #[test]
 fn a_continuation_killed_at_any_instant_leaves_no_file_or_a_complete_one() {
-    if !have_h5py() {
+    if !python_with("h5py") {
         return;
     }
     const ONE_DOF: &str = "name = \"one\"\n[dynamics]\nmodel = \"1dof\"\n[sweep]\n\

@@ -1,9 +1,7 @@
 //! The sweep engine as a user drives it: determinism across thread counts, resume after
 //! SIGKILL at different moments, truncated chunks and stale temporaries, refusals, status.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::Path;
 use std::time::{Duration, Instant};
 

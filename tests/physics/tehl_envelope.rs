@@ -13,11 +13,23 @@ fn lubricant() -> Lubricant {
 }
 
 #[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
 fn the_corners_of_the_envelope_converge_with_a_closed_heat_budget() {
+    check_corners(&[0.5, 30.0]);
+}
+
+/// The slow corners of the envelope (the fast tier's share: the high-speed ones are slow).
+#[test]
+fn the_slow_corners_of_the_envelope_converge_with_a_closed_heat_budget() {
+    check_corners(&[0.5]);
+}
+
+/// The corners at entrainment speeds `speeds`, m/s.
+fn check_corners(speeds: &[f64]) {
     let lub = lubricant();
     let mut s = LineSolver::new(&TehlConfig::default());
     for (w, r) in [(100e3, 0.005), (2000e3, 0.020), (531e3, 0.0279)] {
-        for u_e in [0.5, 30.0] {
+        for &u_e in speeds {
             for sr in [0.0, 1.0] {
                 let c = LineContact {
                     load_n_per_m: w,

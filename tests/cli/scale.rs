@@ -3,10 +3,8 @@
 //! memory does not grow with the number of Ω points (measured with wait4's ru_maxrss at two
 //! sizes, 2·10⁴ and 10⁵ Ω points).
 
-mod common;
-
-use common::oracle::{assert_equals_results, merge_in_memory};
-use common::*;
+use crate::common::oracle::{assert_equals_results, merge_in_memory};
+use crate::common::*;
 use gearsweep::sweep::ResultsDir;
 use std::path::Path;
 
@@ -103,6 +101,7 @@ fn peak_kb(args: &[&str]) -> i64 {
 const REDUCER_BOUND_MB: i64 = 100;
 
 #[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
 fn reducer_memory_does_not_grow_with_the_number_of_omega_points() {
     let tmp = tempfile::tempdir().unwrap();
     let mut peaks = Vec::new();
