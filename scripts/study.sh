@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The study's comparison, reproduced (README "The study, reproduced"): the three study sweeps
+# The study's comparison, reproduced (docs/study.md): the three study sweeps
 # (no-flash, isothermal, thermal; ΔΩ = 0.001 up and down) and the sensitivity set (the base and
 # each assumed parameter at −20 % and +20 %), each timed, then the report. Long: run it once.
 #   scripts/study.sh [--threads N]        (default 2)

@@ -80,7 +80,7 @@ fn point_solves_allocate_nothing() {
     let lub = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
     let mut cfg = TehlConfig::default();
     cfg.point.nodes = 33;
-    cfg.point.levels = 2;
+    cfg.point.levels = Some(2);
     let mut s = PointSolver::new(&cfg);
     let [(_, a), (_, b)] = study_point_cases(10.0);
     s.solve(&a, &lub, true).unwrap();

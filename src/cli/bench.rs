@@ -665,7 +665,7 @@ fn point() -> anyhow::Result<()> {
     };
     let mut fine = TehlConfig::default();
     fine.point.nodes = 257;
-    fine.point.levels = 5;
+    fine.point.levels = Some(5);
     let runs = [
         ("isothermal, Newtonian, 257 x 257", fine, newtonian, false),
         (

@@ -24,7 +24,7 @@ pub struct ReportArgs {
     /// Write PREFIX-classes.png: the class of every Ω and the typed events.
     #[arg(long, value_name = "PREFIX")]
     plot: Option<PathBuf>,
-    /// Print the report as markdown (what the README embeds).
+    /// Print the report as markdown (what README.md and docs/*.md embed).
     #[arg(long, conflicts_with = "json")]
     markdown: bool,
     /// The first DIR is a base run, the others the same sweep with one parameter changed

@@ -63,7 +63,7 @@ pub struct ChainConfig {
     pub variant: Variant,
     /// TEHL solutions are tabulated at Chebyshev–Lobatto points of s on each side of the
     /// pitch point (where the sliding speed changes sign), this many per side (default 7;
-    /// 2–33). README ("The TEHL chain") gives the interpolation error.
+    /// 2–33). docs/chain.md gives the interpolation error.
     pub table_nodes_per_side: usize,
     /// … and at this many loads per unit length spanning the mesh cycle's range
     /// F_n / L_total (default 3; 1–9).
@@ -77,7 +77,7 @@ pub struct ChainConfig {
     /// `tehl.film_layers`: no refinement). A thermal table whose check fails, or one of whose
     /// solves fails, is solved again on a finer film, 2L − 1 layers from the L it used (11,
     /// 21, 41), its fallback film the next finer within this bound: at 28–51 m/s 11 layers do
-    /// not converge and 21 are within 11 % of 41 in ΔT (README, `scripts/layer-convergence.sh`).
+    /// not converge and 21 are within 11 % of 41 in ΔT (docs/tehl-line.md, `scripts/layer-convergence.sh`).
     pub max_film_layers: usize,
     /// Most table nodes per side (default 13; 2–33; at or below `table_nodes_per_side`: no
     /// refinement). A table whose check still fails on the finest film is solved again with

@@ -165,7 +165,7 @@ impl DynamicsConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct IntegratorConfig {
     /// Relative tolerance of the local error (default 1e-9: the Poincaré points then agree
-    /// with a 1e-13 reference to about 1e-8, see README "Dynamics of one Ω").
+    /// with a 1e-13 reference to about 1e-8, see docs/dynamics.md).
     pub rtol: f64,
     /// Absolute tolerance, in units of the half backlash (default 1e-10).
     pub atol: f64,

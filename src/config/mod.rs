@@ -21,7 +21,9 @@ pub use dynamics::{
 pub use gear::{Curvature, GearConfig, OperatingConfig, SolidsConfig, StiffnessConfig};
 pub use lubricant::{FrictionConfig, FrictionModel, LubricantConfig, Rheology, ViscosityLaw};
 pub use sweep::{Direction, SweepConfig, SweepMode, MAX_OMEGA_POINTS};
-pub use tehl::{OilStiffness, PointConfig, SolidTemperature, TehlConfig};
+pub use tehl::{
+    deepest_levels, OilStiffness, PointConfig, SolidTemperature, TehlConfig, MIN_COARSEST_NODES,
+};
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

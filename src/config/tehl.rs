@@ -1,7 +1,7 @@
 //! `[tehl]` table: settings of the line-contact thermal EHL solver (MODEL.md §5, §7).
 //!
 //! Every key has its unit (or "dimensionless") in its doc and a default chosen from the
-//! measurements in `README.md` ("Line-contact thermal EHL"). The lubricant and solid
+//! measurements in `docs/tehl-line.md`. The lubricant and solid
 //! properties are not here: they are `[lubricant]` and `[solids]`.
 
 use super::{check_positive, check_range, Invalid};
@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields, default)]
 pub struct TehlConfig {
     /// Nodes of the uniform grid in x, inlet to outlet (default 193; 33–2049). Chosen from
-    /// the grid-convergence measurement in README.md.
+    /// the grid-convergence measurement in docs/tehl-line.md.
     pub grid_nodes: usize,
     /// Nodes across the film in z, wall to wall, for the energy equation and the
     /// across-film integrals (default 11; odd, 3–101: Simpson's rule across the film).
@@ -306,9 +306,11 @@ impl TehlConfig {
 pub struct PointConfig {
     /// Nodes per direction on the finest grid, 2^m + 1 (default 129; 17–1025).
     pub nodes: usize,
-    /// Grid levels of the multigrid, finest included (default 4: 129 → 17 nodes; 2–10, the
-    /// coarsest grid keeps at least 9 nodes: coarser ones cannot carry a loaded contact).
-    pub levels: usize,
+    /// Grid levels of the multigrid at most, finest included (default: the deepest the grid
+    /// allows, its coarsest grid of at least 9 nodes — 17 nodes → 2 levels, 129 → 5, 257 → 6,
+    /// 1025 → 8; when set, 2–10 with the coarsest grid at least 9 nodes: coarser ones cannot
+    /// carry a loaded contact). `coarsest_film_lengths` may use fewer for a given contact.
+    pub levels: Option<usize>,
     /// Inlet distance in semi-axes a_x, at least (default 2.5).
     pub inlet_semi_axes: f64,
     /// Outlet distance in semi-axes a_x, at least (default 1.5).
@@ -328,7 +330,7 @@ pub struct PointConfig {
     /// uses fewer levels (default 1.0, dimensionless).
     pub coarsest_film_lengths: f64,
     /// Cycle index: 1 for V-cycles, 2 for W-cycles (default 2: the coarse grids of a heavily
-    /// loaded contact need the second visit; README, "Point-contact thermal EHL").
+    /// loaded contact need the second visit; docs/tehl-point.md).
     pub cycle_index: usize,
     /// Cycles on each level of the full-multigrid start (default 2).
     pub fmg_cycles: usize,
@@ -368,7 +370,7 @@ impl Default for PointConfig {
     fn default() -> Self {
         PointConfig {
             nodes: 129,
-            levels: 4,
+            levels: None,
             inlet_semi_axes: 2.5,
             outlet_semi_axes: 1.5,
             side_semi_axes: 1.5,
@@ -394,10 +396,30 @@ impl Default for PointConfig {
     }
 }
 
+/// Nodes per direction of the point solver's coarsest grid, at least: a coarser grid cannot
+/// carry a loaded contact.
+pub const MIN_COARSEST_NODES: usize = 9;
+
+/// The most multigrid levels a grid of `nodes` (2^m + 1) has with its coarsest grid at least
+/// [`MIN_COARSEST_NODES`] nodes (at least 2, at most 10).
+pub fn deepest_levels(nodes: usize) -> usize {
+    let mut levels = 1;
+    while levels < 10 && (nodes.saturating_sub(1) >> levels) >= MIN_COARSEST_NODES - 1 {
+        levels += 1;
+    }
+    levels.max(2)
+}
+
 impl PointConfig {
+    /// The multigrid's levels: `levels` when set, else the deepest the grid allows (its
+    /// coarsest grid at least [`MIN_COARSEST_NODES`] nodes).
+    pub fn levels(&self) -> usize {
+        self.levels.unwrap_or_else(|| deepest_levels(self.nodes))
+    }
+
     /// Nodes of the coarsest grid.
     pub fn coarsest_nodes(&self) -> usize {
-        (self.nodes - 1) / (1 << (self.levels - 1)) + 1
+        (self.nodes - 1) / (1 << (self.levels() - 1)) + 1
     }
 
     /// Range checks.
@@ -409,15 +431,19 @@ impl PointConfig {
                 format!("must be 2^m + 1 between 17 and 1025, got {}", self.nodes),
             ));
         }
-        let fits = (2..=10).contains(&self.levels)
-            && (self.nodes - 1).is_multiple_of(1 << (self.levels - 1))
-            && self.coarsest_nodes() >= 9;
+        let levels = self.levels();
+        let fits = (2..=10).contains(&levels)
+            && (self.nodes - 1).is_multiple_of(1 << (levels - 1))
+            && self.coarsest_nodes() >= MIN_COARSEST_NODES;
         if !fits {
             return Err(Invalid::new(
                 "tehl.point.levels",
                 format!(
-                    "must be 2–10 with a coarsest grid of at least 9 nodes for {} nodes, got {}",
-                    self.nodes, self.levels
+                    "must be 2–{} for {} nodes (2–10, with a coarsest grid of at least \
+                     {MIN_COARSEST_NODES} nodes; unset, it is the deepest that allows), got \
+                     {levels}",
+                    deepest_levels(self.nodes),
+                    self.nodes,
                 ),
             ));
         }

@@ -148,3 +148,23 @@ fn every_shipped_sweep_file_is_valid() {
     }
     assert!(n >= 5, "only {n} sweep files found");
 }
+
+/// The point solver's levels follow its grid unless set (issue 24): the deepest with a
+/// coarsest grid of at least 9 nodes; a level count the grid cannot take names the key.
+#[test]
+fn point_levels_follow_the_grid() {
+    for (nodes, levels) in [(17, 2), (33, 3), (129, 5), (257, 6), (513, 7), (1025, 8)] {
+        assert_eq!(deepest_levels(nodes), levels, "{nodes}");
+        let text = format!("name = \"x\"\n[tehl.point]\nnodes = {nodes}\n");
+        let sweep = SweepFile::from_toml_str(&text).unwrap();
+        assert_eq!(sweep.tehl.point.levels(), levels);
+        assert_eq!(sweep.tehl.point.coarsest_nodes(), 9);
+    }
+    let err = SweepFile::from_toml_str("name = \"x\"\n[tehl.point]\nnodes = 17\nlevels = 4\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("tehl.point.levels") && err.contains("2–2"),
+        "{err}"
+    );
+}

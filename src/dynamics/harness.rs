@@ -1,7 +1,7 @@
 //! Measurement harness shared by `gearsweep bench` and `benches/dynamics.rs`: integrate the
 //! gear model with its tangent vector period by period (DP5, or a minimal fixed-step RK4
 //! loop as the yardstick), compare Poincaré points, and locate the Mathieu stability
-//! boundaries. The numbers these produce are the README's "Speed" and "Reference problems"
+//! boundaries. The numbers these produce are the "Speed" and "Reference problems" of docs/dynamics.md
 //! figures (MODEL.md §9–10); the problems themselves live in [`super::reference`].
 
 use super::dp5::{Dp5, IntegrationError, StepCounts, Tolerances};

@@ -74,7 +74,7 @@ mod tests {
 
     #[test]
     fn the_undriven_pair_is_dropped() {
-        // README, `gearsweep orbit sweeps/seed.toml --omega 1.2`: three pairs at
+        // docs/dynamics.md, `gearsweep orbit sweeps/seed.toml --omega 1.2`: three pairs at
         // 0.831761 ± 0.507110i are the bearing modes
         let b = bearing_multiplier(1.2, 1, 1.2, 0.01);
         assert!(

@@ -1,4 +1,4 @@
-//! The report as markdown, the text the README embeds between its `generated` markers:
+//! The report as markdown, the text README.md and docs/*.md embed between its `generated` markers:
 //! classes per grid point and branch with their sensitivity, folds and jumps, event counts by
 //! type, the side-by-side table by frequency band, the study's events against the computed
 //! ones, and the sensitivity to the assumed parameters. Deterministic: the same results give

@@ -16,14 +16,14 @@
 //! damping restarts on a stall; divergence told apart from a runaway). A direct solve that
 //! fails is retried on a finer film and by continuation in speed (`continuation.rs`). The
 //! film thickness is second order in the grid spacing on smooth parts of the solution; the
-//! measured order is in README.md.
+//! measured order is in docs/tehl-line.md.
 //!
 //! Domain: X_in = −max(`inlet_half_widths`, 1 + `inlet_film_lengths`·√(2H)),
 //! X_out = max(`outlet_half_widths`, 1 + `outlet_film_lengths`·√(2H)), H Moes' central film in
 //! units of a²/R and √(2H) = √(2Rh)/a the length over which a film of that thickness builds
 //! its pressure: [−2.1, 1.4] at M = 100, [−5.4, 2.5] at the study's 3-2 point, [−10, 4] at
 //! M = 2; with a fixed node count the heavy loads get the finer grid they need. Twelve film
-//! lengths instead of six change h_c by at most 0.3 % for M = 2–20, L = 10–15 (README); only
+//! lengths instead of six change h_c by at most 0.3 % for M = 2–20, L = 10–15 (docs/tehl-line.md); only
 //! the rigid–isoviscous limit, whose inlet pressure decays like 1/x, needs more.
 //!
 //! Allocation: [`LineSolver::new`] allocates every buffer for the configured grid (and the

@@ -41,7 +41,7 @@
 //! speed. Why this and not
 //! multigrid: the chain solves thousands of neighbouring contacts, where a warm-started
 //! Newton converges in a few quadratic steps, and 193 nodes resolve the central film to
-//! 0.7–2.3 % (second order, README: grid convergence). See `line.rs` for the details.
+//! 0.7–2.3 % (second order, docs/tehl-line.md: grid convergence). See `line.rs` for the details.
 
 //! For the chain (thousands of solves per operating point):
 //!

@@ -524,9 +524,10 @@ pub(super) struct Multigrid {
 impl Multigrid {
     /// Levels for `cfg` (validated), `nz` layers across the film.
     pub fn new(cfg: &PointConfig, nz: usize, second_order: bool) -> Self {
-        let levels = (0..cfg.levels)
+        let depth = cfg.levels();
+        let levels = (0..depth)
             .map(|l| {
-                let n = (cfg.nodes - 1) / (1 << (cfg.levels - 1 - l)) + 1;
+                let n = (cfg.nodes - 1) / (1 << (depth - 1 - l)) + 1;
                 Level::new(n, nz)
             })
             .collect();
@@ -537,7 +538,7 @@ impl Multigrid {
             cfg: cfg.clone(),
             col: Column::new(nz),
             work_units: 0.0,
-            history: Vec::with_capacity(cfg.max_cycles + 16 * cfg.fmg_cycles * cfg.levels + 64),
+            history: Vec::with_capacity(cfg.max_cycles + 16 * cfg.fmg_cycles * depth + 64),
             gamma: cfg.cycle_index,
             first: 0,
         }

@@ -836,7 +836,7 @@ mod tests {
         for ratio in [1.0, 4.0, 10.0] {
             let mut cfg = TehlConfig::default();
             cfg.point.nodes = 129;
-            cfg.point.levels = 2;
+            cfg.point.levels = Some(2);
             let mut s = PointSolver::new(&cfg);
             let c = PointContact {
                 load_n: 1000.0,

@@ -1,7 +1,7 @@
 //! Reference formulas and reference problems for the line-contact solver (MODEL.md §5, §6):
 //! Hertz, Martin's rigid–isoviscous film (exact), Pan–Hamrock, Moes, Blok's flash
 //! temperature and thermal reduction factors (Gupta et al., Murch–Wilson), each with the
-//! tolerance the tests and the README hold the solver to, plus the validation cases that
+//! tolerance the tests and docs/tehl-line.md, docs/tehl-point.md hold the solver to, plus the validation cases that
 //! tests and benchmarks share.
 //!
 //! Dimensionless groups: W′ = w′/(E′R), U = η0 u_e/(E′R), G = αE′ (Pan–Hamrock, MODEL.md §5);
@@ -471,7 +471,7 @@ pub fn point_contact_for(m: f64, l: f64, rx: f64, ratio: f64) -> PointContact {
 
 /// The isothermal point-contact validation grid, in the elastic–piezoviscous regime the two
 /// formulas fit: R_y/R_x = 1, 4, 10, 26 (k = 1, 2.5, 4.5, 8.1) × Moes M = 20 … 500 × L =
-/// 5 … 20, R_x = 20 mm (12 cases; p_H 0.2–1.2 GPa). The cases outside it that README.md
+/// 5 … 20, R_x = 20 mm (12 cases; p_H 0.2–1.2 GPa). The cases outside it that docs/tehl-point.md
 /// reports (light loads of elongated contacts, L = 20 on a circle) are
 /// [`point_outside_cases`]; the heavy-load limit is [`point_heavy_case`].
 pub fn point_isothermal_cases() -> Vec<PointCase> {

@@ -188,11 +188,11 @@ fn probed_validation_errors_name_existing_keys() {
     assert!(probed > 300, "probed only {probed}");
 }
 
-/// The README's "Limits" table states the planner's bounds: each row's value is the constant
-/// it names, written as `format!("{:e}")` prints it.
+/// The "Limits" table of docs/engine.md states the planner's bounds: each row's value is the
+/// constant it names, written as `format!("{:e}")` prints it.
 #[test]
-fn readme_limits_are_the_constants() {
-    let readme = manifest("README.md");
+fn documented_limits_are_the_constants() {
+    let readme = manifest("docs/engine.md");
     let constants = [
         (
             "MAX_OMEGA_POINTS",
@@ -209,12 +209,202 @@ fn readme_limits_are_the_constants() {
         let row = readme
             .lines()
             .find(|l| l.starts_with('|') && l.contains(&format!("`{name}`")))
-            .unwrap_or_else(|| panic!("README.md has no Limits row for `{name}`"));
+            .unwrap_or_else(|| panic!("docs/engine.md has no Limits row for `{name}`"));
         let cells: Vec<&str> = row.split('|').map(str::trim).collect();
         assert_eq!(
             cells[2],
             format!("{value:e}"),
-            "README row for {name}: {row}"
+            "docs/engine.md row for {name}: {row}"
         );
     }
+}
+
+/// Rows of sweeps/README.md whose default cell says where the value comes from instead of
+/// stating it (each with why); every other row's default must be the code's.
+const DESCRIBED_DEFAULTS: [(&str, &str); 6] = [
+    (
+        "tehl.point.levels",
+        "the deepest the node count allows when unset",
+    ),
+    ("name", "required: there is no default"),
+    (
+        "dynamics.mass_ratio_pinion",
+        "computed from the blanks when unset",
+    ),
+    (
+        "dynamics.mass_ratio_gear",
+        "computed from the blanks when unset",
+    ),
+    (
+        "dynamics.initial.q",
+        "1 + f_a (the static deflection) when unset",
+    ),
+    (
+        "friction.xu_kahraman_b",
+        "the b1…b9 of MODEL.md §8, listed in the meaning",
+    ),
+];
+
+/// (dotted key, default cell, meaning cell) of every key row of sweeps/README.md.
+fn documented_rows() -> Vec<(String, String, String)> {
+    let text = manifest("sweeps/README.md");
+    let (mut out, mut table, mut in_keys) = (Vec::new(), String::new(), false);
+    for line in text.lines() {
+        if line.starts_with('#') {
+            table = match (line.find("`["), line.find("]`")) {
+                (Some(a), Some(b)) => line[a + 2..b].to_string(),
+                _ => String::new(),
+            };
+            continue;
+        }
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        if cells.len() < 4 {
+            continue;
+        }
+        if cells[1] == "key" {
+            in_keys = cells[2] == "default";
+            continue;
+        }
+        if !in_keys || !cells[1].starts_with('`') {
+            continue;
+        }
+        // one row may document several keys of one default: `dq`, `dy_p`, …
+        for key in cells[1].split('`').skip(1).step_by(2) {
+            let dotted = if table.is_empty() {
+                key.to_string()
+            } else {
+                format!("{table}.{key}")
+            };
+            out.push((dotted, cells[2].to_string(), cells[3].to_string()));
+        }
+    }
+    out
+}
+
+/// Whether a documented default cell states the value `code` (a JSON leaf or table).
+fn states(cell: &str, code: &serde_json::Value) -> bool {
+    let text = cell.trim_matches('`');
+    if let Some(n) = code.as_f64() {
+        return text
+            .parse::<f64>()
+            .is_ok_and(|d| (d - n).abs() <= 1e-12 * d.abs().max(n.abs()));
+    }
+    // a TOML value as the file would write it: strings, booleans, inline tables
+    let Ok(doc) = format!("v = {text}").parse::<toml::Table>() else {
+        return false;
+    };
+    let v = serde_json::to_value(&doc["v"]).unwrap();
+    match (&v, code) {
+        (serde_json::Value::Object(d), serde_json::Value::Object(c)) => d.iter().all(|(k, dv)| {
+            c.get(k).is_some_and(|cv| match (dv.as_f64(), cv.as_f64()) {
+                (Some(a), Some(b)) => a == b,
+                _ => dv == cv,
+            })
+        }),
+        _ => v == *code,
+    }
+}
+
+/// Every default sweeps/README.md states is the default the code has (the documentation
+/// cannot drift from `Default`): numbers to 1e-12, strings, booleans and inline tables exactly.
+#[test]
+fn every_documented_default_is_the_codes() {
+    let tree = serde_json::to_value(SweepFile::from_toml_str("name = \"x\"").unwrap()).unwrap();
+    let rows = documented_rows();
+    assert!(rows.len() > 100, "found only {} key rows", rows.len());
+    for (key, _) in DESCRIBED_DEFAULTS {
+        assert!(rows.iter().any(|(k, ..)| k == key), "no row for {key}");
+    }
+    let mut wrong = Vec::new();
+    for (key, cell, _) in &rows {
+        if DESCRIBED_DEFAULTS.iter().any(|(k, _)| k == key) {
+            continue;
+        }
+        let code = key
+            .split('.')
+            .try_fold(&tree, |v, k| v.get(k))
+            .cloned()
+            .unwrap_or(serde_json::Value::Null);
+        if !states(cell, &code) {
+            wrong.push(format!("{key}: README {cell}, code {code}"));
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "defaults that differ:\n{}",
+        wrong.join("\n")
+    );
+}
+
+/// The valid range a meaning cell states, written `(lo–hi)` (or `(lo…hi)`, `(odd, lo–hi)`,
+/// `(lo–hi; …)`), with the minus signs as typeset.
+fn stated_range(meaning: &str) -> Option<(f64, f64)> {
+    let num = |t: &str| t.trim().replace('−', "-").parse::<f64>().ok();
+    meaning.match_indices('(').find_map(|(i, _)| {
+        let inner = meaning[i + 1..].split([')', ';']).next()?;
+        let inner = inner.strip_prefix("odd, ").unwrap_or(inner);
+        let (lo, hi) = inner.split_once('–').or_else(|| inner.split_once('…'))?;
+        Some((num(lo)?, num(hi)?))
+    })
+}
+
+/// Whether the sweep with `key = value` (and every other key at its default) validates.
+fn accepts(key: &str, value: &str) -> Result<(), String> {
+    let (table, last) = key.rsplit_once('.').unwrap_or(("", key));
+    let text = format!("name = \"x\"\n[{table}]\n{last} = {value}\n");
+    SweepFile::from_toml_str(&text)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
+
+/// Every range sweeps/README.md states for a key is the one validation enforces: both ends
+/// accepted, a step past either end refused with an error naming the key.
+#[test]
+fn every_documented_range_is_the_one_validation_enforces() {
+    let tree = serde_json::to_value(SweepFile::from_toml_str("name = \"x\"").unwrap()).unwrap();
+    let mut checked = 0;
+    let mut wrong = Vec::new();
+    for (key, _, meaning) in documented_rows() {
+        let Some((lo, hi)) = stated_range(&meaning) else {
+            continue;
+        };
+        let code = key.split('.').try_fold(&tree, |v, k| v.get(k)).cloned();
+        let integer = code.as_ref().is_some_and(|v| v.is_u64() || v.is_i64());
+        let fmt = |x: f64| {
+            if integer {
+                format!("{}", x as i64)
+            } else {
+                format!("{x:e}")
+            }
+        };
+        let step = |x: f64| {
+            if integer {
+                1.0
+            } else {
+                1e-6 * x.abs().max(1e-9)
+            }
+        };
+        for end in [lo, hi] {
+            if let Err(e) = accepts(&key, &fmt(end)) {
+                wrong.push(format!("{key} = {}: refused ({e})", fmt(end)));
+            }
+        }
+        for out in [lo - step(lo), hi + step(hi)] {
+            match accepts(&key, &fmt(out)) {
+                Ok(()) => wrong.push(format!("{key} = {}: accepted", fmt(out))),
+                Err(e) if !e.contains(key.rsplit('.').next().unwrap()) => wrong.push(format!(
+                    "{key} = {}: refused without naming it ({e})",
+                    fmt(out)
+                )),
+                Err(_) => {}
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked >= 10, "only {checked} ranges found");
+    assert!(
+        wrong.is_empty(),
+        "documented ranges that differ:\n{}",
+        wrong.join("\n")
+    );
 }

@@ -88,7 +88,7 @@ fn duffing_folds_match_harmonic_balance_and_the_sweep_jumps() {
 /// The 1-DOF gear (seed parameters): the P-1 branch from Ω = 0.70 to 0.90 turns at two folds
 /// that bracket the hysteresis of continuation sweeps (step 0.01): the upward sweep jumps in
 /// the step containing the upper fold, the downward one in the step containing the lower
-/// (the README's 0.741–0.829). At every Ω of both sweeps the stable branch orbit, shot at
+/// (docs/continuation.md: 0.741–0.829). At every Ω of both sweeps the stable branch orbit, shot at
 /// that Ω from the nearest stable branch point, has the sweep's last Poincaré point to 1e-8.
 #[test]
 fn one_dof_softening_jump_folds_bracket_the_sweep_hysteresis() {
@@ -156,7 +156,7 @@ fn one_dof_softening_jump_folds_bracket_the_sweep_hysteresis() {
 
 /// 5-DOF, f_m = 0.10: from the P-1 attractor at Ω = 1.45 downward with branch switching, the
 /// doublings P-1→2, 2→4, 4→8 lie where a brute-force downward continuation sweep (step 0.005,
-/// `gearsweep sweep` over 1.10–1.50, README) changes class: P-1 at 1.38 and P-2 at 1.37;
+/// `gearsweep sweep` over 1.10–1.50, docs/continuation.md) changes class: P-1 at 1.38 and P-2 at 1.37;
 /// P-2 at 1.355 and P-4 at 1.35; P-4 at 1.34 and P-8 at 1.335. The P-2 branch through the
 /// attractor at Ω = 1.36 ends (turns back, unstable) in a fold between 1.230 and 1.235, where
 /// that sweep falls from P-2 to P-1.

@@ -17,7 +17,7 @@ fn solve(c: &LineContact, lub: &LubricantConfig, cfg: &TehlConfig) -> (FilmSolut
 }
 
 /// Per case: the tolerance on h_c against Pan–Hamrock and why, where it is not the 10 % of
-/// the issue. Once grid-converged (Richardson from 385/769 nodes; README) the solver's h_c
+/// the issue. Once grid-converged (Richardson from 385/769 nodes; docs/tehl-line.md) the solver's h_c
 /// lies above Pan–Hamrock by +10 % at M = 10, +13 % at 20, +16 % at 50 and +18 % at 100 for
 /// L = 15, and by +10 % at M = 100 and +11 % at 200 for L = 10, while h_min stays within 10 %
 /// everywhere and the same solver reproduces Martin's exact film to 0.4 % and Moes' formula

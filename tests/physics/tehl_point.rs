@@ -19,13 +19,13 @@ use gearsweep::tehl::{LineSolver, Lubricant, PointContact, PointSolver};
 fn small_grid() -> TehlConfig {
     let mut cfg = TehlConfig::default();
     cfg.point.nodes = 65;
-    cfg.point.levels = 3;
+    cfg.point.levels = Some(3);
     cfg
 }
 
 /// h_c within 15 % of Hamrock–Dowson or Nijenbanning, h_min within 15 % of Hamrock–Dowson
 /// (Nijenbanning gives no h_min), the load integral equal to F to 1e-6, in every case of
-/// the grid (k = 1 … 8.1, M = 20 … 500, L = 5 … 20; README lists the numbers and the cases
+/// the grid (k = 1 … 8.1, M = 20 … 500, L = 5 … 20; docs/tehl-point.md lists the numbers and the cases
 /// outside it).
 #[test]
 fn isothermal_grid_matches_hamrock_dowson_or_nijenbanning() {

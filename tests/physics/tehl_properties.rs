@@ -10,7 +10,7 @@ proptest! {
 
     /// Isothermal, Ree–Eyring: w′ 50–1500 N/mm, R 10–60 mm, u_e 0.5–20 m/s, SR −2…2 (the
     /// measured non-converging corner, u_e = 30 m/s with R = 10 mm and w′ ≥ 1000 N/mm, is left
-    /// out; README).
+    /// out; docs/tehl-line.md).
     #[test]
     fn isothermal_invariants(
         w in 50.0f64..1500.0,
