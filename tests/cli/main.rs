@@ -17,6 +17,7 @@ mod fuzz_sweep_files;
 mod golden_classes;
 mod golden_results;
 mod orbit_cli;
+mod readme;
 mod reliability;
 mod report_events;
 mod results_h5py;
