@@ -80,7 +80,7 @@ pub const SECTIONS: &[Section] = &[
     },
     Section {
         name: "shooting",
-        about: "sweep.mode = shooting against the default continuation on seed-quick (one core)",
+        about: "the main job's verified shooting sweep against the unverified continuation (the previous default) on seed-quick (one core)",
         run: shooting,
     },
     Section {
@@ -435,6 +435,8 @@ fn shooting() -> anyhow::Result<()> {
         let coeffs = Coefficients::from_sweep_in(sweep, Some(&cache))?.0;
         let model = Model::new(&coeffs, &sweep.dynamics);
         let settings = OrbitSettings::from_config(&sweep.dynamics);
+        let mut unverified = settings.clone();
+        unverified.record.verify = false;
         let x0 = crate::dynamics::initial_state(&sweep.dynamics);
         let up: Vec<f64> = (0..sweep.sweep.points())
             .map(|i| sweep.sweep.omega(i))
@@ -442,18 +444,21 @@ fn shooting() -> anyhow::Result<()> {
         let down: Vec<f64> = up.iter().rev().copied().collect();
         for (dir, omegas) in [("up", up), ("down", down)] {
             let t = Instant::now();
-            let a = chain_transient(&model, &settings, &omegas, &x0);
+            let a = chain_transient(&model, &unverified, &omegas, &x0);
             let ta = t.elapsed().as_secs_f64();
             let t = Instant::now();
             let b = chain_shooting(&model, &settings, &omegas, &x0);
             let tb = t.elapsed().as_secs_f64();
             let c = compare_chains(&a, &b);
             println!(
-                "{} {dir}: default {ta:.2} s, shooting {tb:.2} s ({:.1}x); {} of {} Omega shot; {} periodic; class differences {:?}; Poincare points within {:.1e} (worst at Omega = {:.2})",
+                "{} {dir}: unverified continuation {ta:.2} s, verified shooting {tb:.2} s ({:.1}x); {} of {} Omega shot; {} near-critical; {} periodic before; class differences {:?}; Poincare points within {:.1e} (worst at Omega = {:.2})",
                 gp.label,
                 ta / tb,
                 c.shot,
                 c.points,
+                b.iter()
+                    .filter(|o| o.verification == crate::dynamics::Verification::NearCritical)
+                    .count(),
                 c.periodic,
                 c.class_differences,
                 c.max_poincare_difference,
@@ -465,7 +470,7 @@ fn shooting() -> anyhow::Result<()> {
         }
     }
     println!(
-        "seed-quick, {n} Omega on one core: default continuation {t_default:.1} s, shooting {t_shoot:.1} s: speed-up {:.1}x",
+        "seed-quick, {n} Omega on one core: unverified continuation {t_default:.1} s, verified shooting {t_shoot:.1} s: speed-up {:.1}x",
         t_default / t_shoot
     );
     Ok(())

@@ -47,6 +47,7 @@ pub struct OrbitJson<'a> {
     steps_rejected: u64,
     transient_periods: u64,
     status: String,
+    verification: &'static str,
     final_state: [f64; 10],
 }
 
@@ -76,6 +77,7 @@ impl<'a> OrbitJson<'a> {
             steps_rejected: o.steps_rejected,
             transient_periods: o.transient_periods,
             status: o.status.to_string(),
+            verification: o.verification.label(),
             final_state: o.final_state,
         }
     }
@@ -97,13 +99,15 @@ pub fn run(args: &OrbitArgs) -> anyhow::Result<()> {
     let settings = OrbitSettings::from_config(dyn_cfg);
     let mut trace = Trace::default();
     let start = std::time::Instant::now();
-    let orbit = run_orbit_traced(
+    let transient = run_orbit_traced(
         &model,
         &settings,
         args.omega,
         &initial_state(dyn_cfg),
         Some(&mut trace),
     );
+    // the periodic label verified by shooting, as every command records an Ω
+    let orbit = crate::continuation::verify(&model, &settings, transient);
     let seconds = start.elapsed().as_secs_f64();
     if let Some(prefix) = &args.plot {
         let files = crate::plot::orbit::draw_all(&orbit, &trace, prefix)?;
@@ -127,7 +131,11 @@ pub fn run(args: &OrbitArgs) -> anyhow::Result<()> {
 }
 
 fn print_report(o: &Orbit, seconds: f64) {
-    println!("class                 {}", o.class_label());
+    println!(
+        "class                 {} ({})",
+        o.class_label(),
+        o.verification.label()
+    );
     println!("status                {}", o.status);
     println!(
         "LLE                   {:.6} per tau, {:.6} per period (spread {:.2e})",

@@ -235,6 +235,17 @@ pub struct RecordConfig {
     /// `recorded_periods`, and store that class as `class_check` (default false; it costs
     /// somewhat more than the run itself).
     pub sensitivity: bool,
+    /// Verify every periodic label by Newton–shooting (MODEL.md §11; default true): a
+    /// transient that passes the P-n test is P-n only when shooting on the n-fold map
+    /// converges from its end on an orbit whose mesh-coupled multipliers lie inside the unit
+    /// circle, and the stored record is that orbit's; otherwise it is `unsettled` (its
+    /// `verification` says why). A slowly decaying mode (a multiplier near the unit circle)
+    /// can pass the P-n test for an n the orbit does not have.
+    pub verify: bool,
+    /// A verified orbit whose largest mesh-coupled |λ| exceeds 1 − this is flagged
+    /// `near-critical` (default 0.01: the mode decays by less than 1 % per period, so the
+    /// transient's Poincaré points carry it for hundreds of periods; 0–0.5).
+    pub near_critical_margin: f64,
 }
 
 impl Default for RecordConfig {
@@ -252,6 +263,8 @@ impl Default for RecordConfig {
             floquet: true,
             lle_extend_max_periods: 1024,
             sensitivity: false,
+            verify: true,
+            near_critical_margin: 0.01,
         }
     }
 }
@@ -397,6 +410,13 @@ impl RecordConfig {
         }
         check_range(&format!("{r}.settle_tol"), self.settle_tol, 1e-14, 1.0, "")?;
         check_range(&format!("{r}.period_tol"), self.period_tol, 1e-14, 1.0, "")?;
+        check_range(
+            &format!("{r}.near_critical_margin"),
+            self.near_critical_margin,
+            0.0,
+            0.5,
+            "",
+        )?;
         check_positive(&format!("{r}.chaos_lle"), self.chaos_lle)
     }
 }

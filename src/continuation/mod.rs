@@ -2,8 +2,9 @@
 //! Poincaré map, pseudo-arclength continuation of P-N branches in Ω or in a `[dynamics]` key
 //! through folds, test functions and exact location of folds, period doublings,
 //! Neimark–Sacker bifurcations and grazing, branch switching at a period doubling and the
-//! cascade with its Feigenbaum ratios, and the shooting step of `sweep.mode = "shooting"`.
-//! A layer between `dynamics` (which it uses) and `io`; it never touches the sweep.
+//! cascade with its Feigenbaum ratios, the shooting step of `sweep.mode = "shooting"`, and the
+//! verification of every periodic label. A layer between `dynamics` (which it uses) and `io`;
+//! it never touches the sweep.
 //!
 //! **Why the monodromy matrix is the exact Newton Jacobian, with no saltation matrix.** A
 //! P-N orbit is a fixed point of G(x, Ω) = P^N(x; Ω) − x, whose Jacobian is M − I with M the
@@ -23,9 +24,11 @@
 //!
 //! Files: [`family`] (what a continued system provides, the orbit scan), [`gear`] (the gear
 //! model), [`newton`] (shooting, the bordered corrector), [`branch`] (pseudo-arclength, test
-//! functions, location), [`switch`] (period-doubling switching, cascades), [`sweep_step`]
-//! (one Ω of a shooting sweep), [`run`] (`gearsweep continue` as a call), [`reference`] (the
-//! Duffing oscillator and harmonic balance).
+//! functions, location), [`switch`] (period-doubling switching, cascades), [`shot`] (a shot
+//! orbit as a complete record), [`sweep_step`]
+//! (one Ω of a shooting sweep), [`verify`] (the verified record of an Ω that every command
+//! uses), [`run`] (`gearsweep continue` as a call), [`reference`] (the Duffing oscillator and
+//! harmonic balance).
 
 pub mod branch;
 pub mod family;
@@ -33,8 +36,10 @@ pub mod gear;
 pub mod newton;
 pub mod reference;
 pub mod run;
+pub mod shot;
 pub mod sweep_step;
 pub mod switch;
+pub mod verify;
 
 pub use branch::{follow, start, Bifurcation, Branch, BranchEnd, BranchPoint, Kind, Settings};
 pub use family::{Family, FlowError, Measures};
@@ -42,3 +47,4 @@ pub use gear::{GearFamily, Parameter};
 pub use newton::{NewtonError, NewtonSettings};
 pub use sweep_step::{next_orbit, Route};
 pub use switch::{follow_cascade, Cascade};
+pub use verify::{orbit_at, verify};

@@ -8,7 +8,7 @@ use super::newton::NewtonError;
 use super::switch::{feigenbaum_ratios, follow_cascade};
 use crate::config::DynamicsConfig;
 use crate::dynamics::modes::to_coupled;
-use crate::dynamics::{initial_state, run_orbit, Model, Orbit, OrbitClass, OrbitSettings};
+use crate::dynamics::{initial_state, Model, Orbit, OrbitClass, OrbitSettings};
 use crate::mesh::Coefficients;
 
 /// What to continue.
@@ -74,7 +74,7 @@ pub fn run(
 ) -> Result<Outcome, RunError> {
     let model = Model::new(coefficients, cfg);
     let settings = OrbitSettings::from_config(cfg);
-    let attractor = run_orbit(&model, &settings, req.omega, &initial_state(cfg));
+    let attractor = super::verify::orbit_at(&model, &settings, req.omega, &initial_state(cfg));
     let period = match (req.period, attractor.class) {
         (Some(n), _) => n.max(1),
         (None, OrbitClass::Periodic) => attractor.period,

@@ -76,6 +76,70 @@ impl OrbitClass {
     }
 }
 
+/// How a periodic label was checked (MODEL.md §10–11; `/verification` in the results): a
+/// transient whose Poincaré points pass the P-n test is P-n only when Newton–shooting on the
+/// n-fold map converges from its end on an orbit whose mesh-coupled multipliers lie inside the
+/// unit circle; the stored record is then that orbit's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[repr(u8)]
+pub enum Verification {
+    /// Nothing to verify (not periodic), or verification off (`record.verify = false`).
+    Unchecked = 0,
+    /// A converged shooting orbit, every mesh-coupled |λ| below 1 − `near_critical_margin`.
+    Verified = 1,
+    /// A converged shooting orbit, stable, but its largest mesh-coupled |λ| within
+    /// `near_critical_margin` of the unit circle (a bifurcation is near; the multiplier is in
+    /// `floquet`).
+    NearCritical = 2,
+    /// The transient looked P-n but Newton–shooting did not converge from its end: the class
+    /// is `unsettled`.
+    NewtonFailed = 3,
+    /// The transient looked P-n but the orbit shooting converged on is unstable: the class is
+    /// `unsettled`.
+    Unstable = 4,
+}
+
+impl Verification {
+    /// Stable numeric code.
+    pub fn code(self) -> u8 {
+        self as u8
+    }
+
+    /// From a code.
+    pub fn from_code(code: u8) -> Option<Self> {
+        Some(match code {
+            0 => Verification::Unchecked,
+            1 => Verification::Verified,
+            2 => Verification::NearCritical,
+            3 => Verification::NewtonFailed,
+            4 => Verification::Unstable,
+            _ => return None,
+        })
+    }
+
+    /// "unchecked", "verified", "near-critical", "newton-failed" or "unstable".
+    pub fn label(self) -> &'static str {
+        match self {
+            Verification::Unchecked => "unchecked",
+            Verification::Verified => "verified",
+            Verification::NearCritical => "near-critical",
+            Verification::NewtonFailed => "newton-failed",
+            Verification::Unstable => "unstable",
+        }
+    }
+
+    /// A converged, stable shooting orbit (verified or near-critical) with largest mesh-coupled
+    /// |λ| `max_abs`.
+    pub fn of_stable(max_abs: f64, margin: f64) -> Self {
+        if max_abs > 1.0 - margin {
+            Verification::NearCritical
+        } else {
+            Verification::Verified
+        }
+    }
+}
+
 /// True when the exponent `lle` lies within its own `spread` of +`chaos_lle` or −`chaos_lle`:
 /// the threshold cannot decide the class (a NaN exponent or spread is not ambiguous: it is
 /// `unsettled`).

@@ -71,17 +71,28 @@ impl Critical {
 
 /// The kind of the multiplier of largest modulus (`None` for an empty list).
 pub fn critical(multipliers: &[[f64; 2]]) -> Option<Critical> {
+    dominant(multipliers).map(|d| d.1)
+}
+
+/// Relative imaginary part above which a multiplier is one of a complex pair: below it a
+/// pair that has only just left the real axis types as the real multiplier it was.
+pub const COMPLEX_PAIR_REL: f64 = 1e-6;
+
+/// The multiplier of largest modulus: its modulus and kind (`None` for an empty list). The
+/// one typing of a multiplier that `orbit`, `continue` and `report` share.
+pub fn dominant(multipliers: &[[f64; 2]]) -> Option<(f64, Critical)> {
     let m = multipliers
         .iter()
         .max_by(|a, b| a[0].hypot(a[1]).total_cmp(&b[0].hypot(b[1])))?;
     let r = m[0].hypot(m[1]);
-    Some(if m[1].abs() > 1e-9 * r.max(1e-300) {
+    let kind = if m[1].abs() > COMPLEX_PAIR_REL * r.max(1e-300) {
         Critical::ComplexPair
     } else if m[0] >= 0.0 {
         Critical::PlusOne
     } else {
         Critical::MinusOne
-    })
+    };
+    Some((r, kind))
 }
 
 type Work = [[f64; MAX_N + 1]; MAX_N + 1];

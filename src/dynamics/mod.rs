@@ -19,7 +19,7 @@ pub mod poincare;
 pub mod reference;
 pub mod system;
 
-pub use classify::OrbitClass;
+pub use classify::{OrbitClass, Verification};
 pub use dp5::{Dp5, IntegrationError, StepCounts, Tolerances};
 pub use floquet::Critical;
 pub use model::Model;

@@ -23,7 +23,7 @@
 //! Failures (step-size underflow, non-finite state, step budget) are an [`OrbitStatus`] with
 //! class `failed`; `run_orbit` never panics.
 
-use super::classify::{classify, lle_ambiguous, settled_period, OrbitClass};
+use super::classify::{classify, lle_ambiguous, settled_period, OrbitClass, Verification};
 use super::dp5::{Dp5, IntegrationError, Tolerances};
 use super::floquet::{critical, fundamental_matrix, Critical, Monodromy};
 use super::lyapunov::{renormalise, LleAccumulator};
@@ -231,6 +231,9 @@ pub struct Orbit {
     pub transient_periods: u64,
     /// Outcome.
     pub status: OrbitStatus,
+    /// How the periodic label was checked (set by the verification of `continuation`;
+    /// [`Verification::Unchecked`] from [`run_orbit`] itself).
+    pub verification: Verification,
     /// State at the last section (1-DOF: unused entries 0). Sections are at mesh phase
     /// Ωτ ≡ 0 and every run starts at τ = 0, so this is a valid `x0` for the next Ω of a
     /// continuation sweep.
@@ -366,6 +369,7 @@ fn failed(omega: f64, pr: Progress, e: DynamicsError) -> Orbit {
         steps_rejected: pr.rejected,
         transient_periods: pr.transient,
         status: e.into(),
+        verification: Verification::Unchecked,
         final_state: pr.state,
     }
 }
@@ -463,6 +467,7 @@ fn run(
         steps_rejected: pr.rejected,
         transient_periods: pr.transient,
         status: OrbitStatus::Ok,
+        verification: Verification::Unchecked,
         final_state: pr.state,
     })
 }

@@ -89,6 +89,12 @@ pub fn orbit_columns(orbits: &[Orbit]) -> Vec<Column> {
             &[],
             Values::U8(orbits.iter().map(|o| o.status.code()).collect()),
         ),
+        Column::new(
+            "verification",
+            n,
+            &[],
+            Values::U8(orbits.iter().map(|o| o.verification.code()).collect()),
+        ),
         f("lle_per_tau", |o| o.lle_per_tau),
         f("lle_per_period", |o| o.lle_per_period),
         f("lle_spread", |o| o.lle_spread),

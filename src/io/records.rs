@@ -1,6 +1,7 @@
 //! The per-Ω records of a `results.h5` read back whole (layout: `docs/results-layout.md`),
 //! with the axes and the resolved sweep of every grid point: what `gearsweep report` needs.
-//! Files written before a column existed read it as missing (`class_check` 0).
+//! Files written before a column existed read it as missing (`class_check`, `verification`
+//! 0).
 
 use super::results::RESULTS_FORMAT;
 use super::{h5err, read_attr_num, read_attr_str, read_attr_str_list, IoError};
@@ -49,6 +50,12 @@ pub struct Records {
     pub backside: Vec<f64>,
     /// Floquet multipliers [G, B, N, M, 2].
     pub floquet: Vec<f64>,
+    /// 1 where the multiplier of `floquet` at the same place is mesh-coupled [G, B, N, M]:
+    /// the exact split the dynamics computed (MODEL.md §11), the only one `report` uses.
+    pub floquet_coupled: Vec<u8>,
+    /// How each class was checked [G, B, N] (`dynamics::Verification` codes; 0 in files
+    /// written before the column existed).
+    pub verification: Vec<u8>,
     /// M.
     pub floquet_len: usize,
     /// Poincaré points [G, B, N, R, 2].
@@ -112,6 +119,8 @@ pub fn read_records(path: &Path) -> Result<Records, IoError> {
         contact_loss: f64s("contact_loss_fraction")?,
         backside: f64s("backside_fraction")?,
         floquet: f64s("floquet")?,
+        floquet_coupled: u8s("floquet_coupled").map_err(h5err(path))?,
+        verification: u8s("verification").unwrap_or_else(|_| vec![0; n]),
         floquet_len: trailing("floquet")?,
         poincare: f64s("poincare")?,
         poincare_len: trailing("poincare")?,

@@ -26,24 +26,79 @@ pub fn rpm_at(omega: f64, omega_n_rad_per_s: f64, z1: u32) -> f64 {
     omega * omega_n_rad_per_s / z1 as f64 * 60.0 / std::f64::consts::TAU
 }
 
-/// The coefficients of one Ω: with `chain.speed = "follow-omega"` the chain run directly at
-/// that Ω's pinion speed (no interpolation), otherwise [`Coefficients::from_sweep_in`].
+/// The coefficients of a grid point as a function of Ω: the one way the sweep, `orbit`,
+/// `continue` and the report's refinement runs obtain them, so that all four see the same
+/// model at the same Ω. Fixed coefficients (`chain.speed = "fixed"`, or explicit/tooth-only
+/// stiffness) are the same at every Ω; with `chain.speed = "follow-omega"` they are the
+/// Chebyshev table of the chain over the sweep's own Ω range (`sweep.omega_min` …
+/// `omega_max`, `chain.speed_nodes` speeds), interpolated at Ω, and an Ω outside that range is
+/// an error, never an extrapolation.
+#[derive(Debug, Clone)]
+pub enum OmegaCoefficients {
+    /// The same coefficients at every Ω.
+    Fixed(Coefficients),
+    /// The chain's table in speed.
+    Follow(SpeedCoefficients),
+}
+
+/// Whether `sweep`'s coefficients follow Ω (`chain.speed = "follow-omega"` with the chain).
+pub fn follows_omega(sweep: &SweepFile) -> bool {
+    use crate::config::{ChainSpeed, CoefficientSource};
+    sweep.dynamics.coefficients == CoefficientSource::Chain
+        && sweep.chain.speed == ChainSpeed::FollowOmega
+}
+
+impl OmegaCoefficients {
+    /// The coefficients of `sweep` (chains cached in `cache_dir` when given).
+    pub fn new(
+        sweep: &SweepFile,
+        cache_dir: Option<&Path>,
+    ) -> Result<OmegaCoefficients, CoefficientsError> {
+        if !follows_omega(sweep) {
+            return Ok(OmegaCoefficients::Fixed(
+                Coefficients::from_sweep_in(sweep, cache_dir)?.0,
+            ));
+        }
+        let range = (sweep.sweep.omega_min, sweep.sweep.omega_max);
+        Ok(OmegaCoefficients::Follow(SpeedCoefficients::new(
+            sweep, cache_dir, range,
+        )?))
+    }
+
+    /// The coefficients at Ω.
+    pub fn at(&self, omega: f64) -> Result<std::borrow::Cow<'_, Coefficients>, CoefficientsError> {
+        match self {
+            OmegaCoefficients::Fixed(c) => Ok(std::borrow::Cow::Borrowed(c)),
+            OmegaCoefficients::Follow(t) => Ok(std::borrow::Cow::Owned(t.at_omega(omega)?)),
+        }
+    }
+
+    /// The coefficients stored with a sweep's units: the fixed ones, or those at the middle of
+    /// `range` (follow-omega; every Ω of the range checked to lie in the table).
+    pub fn stored(&self, range: (f64, f64)) -> Result<Coefficients, CoefficientsError> {
+        match self {
+            OmegaCoefficients::Fixed(c) => Ok(c.clone()),
+            OmegaCoefficients::Follow(t) => {
+                t.at_omega(range.0)?;
+                t.at_omega(range.1)?;
+                let mid = t.at_omega(0.5 * (range.0 + range.1))?;
+                mid.check_finite()?;
+                Ok(mid)
+            }
+        }
+    }
+}
+
+/// The coefficients of one Ω ([`OmegaCoefficients`]: fixed, or the follow-omega table over
+/// the sweep's Ω range interpolated at Ω).
 pub fn coefficients_at_omega(
     sweep: &SweepFile,
     cache_dir: Option<&Path>,
     omega: f64,
 ) -> Result<Coefficients, CoefficientsError> {
-    use crate::config::{ChainSpeed, CoefficientSource};
-    let follow = sweep.dynamics.coefficients == CoefficientSource::Chain
-        && sweep.chain.speed == ChainSpeed::FollowOmega;
-    if !follow {
-        return Ok(Coefficients::from_sweep_in(sweep, cache_dir)?.0);
-    }
-    let base = Coefficients::tooth_only(sweep)?;
-    let mut at = sweep.clone();
-    at.operating.speed_rpm = rpm_at(omega, base.omega_n_rad_per_s, sweep.gear.teeth_pinion);
-    let (chain, _) = chain_cached(cache_dir, &at, sweep.chain.variant)?;
-    Coefficients::from_chain(&at, &chain)
+    Ok(OmegaCoefficients::new(sweep, cache_dir)?
+        .at(omega)?
+        .into_owned())
 }
 
 impl SpeedCoefficients {

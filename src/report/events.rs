@@ -17,8 +17,8 @@
 //!
 //! `from` and `to` are in visiting order (a down branch visits high Ω first).
 
-use super::evidence::dominant;
 use super::series::{BranchKind, Point, Series};
+use crate::dynamics::floquet::dominant;
 use crate::dynamics::{Critical, OrbitClass};
 use serde::{Deserialize, Serialize};
 

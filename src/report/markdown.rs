@@ -72,6 +72,10 @@ pub fn classes(r: &Report) -> String {
             "Ω changing class at ½ tolerance, 2× record ({})",
             b.name()
         )];
+        let mut ve = vec![format!(
+            "periodic Ω verified by shooting, near-critical ({})",
+            b.name()
+        )];
         let mut fj = vec![format!("folds (F) and jumps (J), {}", b.name())];
         for c in &r.columns {
             let k = counts_for(r, c, b);
@@ -82,6 +86,12 @@ pub fn classes(r: &Report) -> String {
                 } else {
                     format!("{} of {}", k.changed, k.checked)
                 }
+            }));
+            ve.push(k.map_or(String::new(), |k| {
+                format!(
+                    "{} of {}, {} near-critical",
+                    k.verified, k.periodic, k.near_critical
+                )
             }));
             let list: Vec<String> = r
                 .events
@@ -101,6 +111,7 @@ pub fn classes(r: &Report) -> String {
         }
         s += &row(&cl);
         s += &row(&se);
+        s += &row(&ve);
         s += &row(&fj);
     }
     s

@@ -10,7 +10,6 @@
 //! `plot`/`cli`.
 
 pub mod events;
-pub mod evidence;
 pub mod markdown;
 pub mod ranges;
 pub mod reference;
@@ -20,11 +19,13 @@ pub mod series;
 pub mod study;
 pub mod table;
 
-use crate::config::{ChainSpeed, CoefficientSource, SweepFile};
-use crate::dynamics::{initial_state, run_orbit, Model, Orbit, OrbitSettings};
+use crate::config::{CoefficientSource, SweepFile};
+use crate::continuation::orbit_at;
+use crate::dynamics::{initial_state, Model, Orbit, OrbitSettings};
 use crate::io::records::{read_records, Records};
 use crate::io::IoError;
-use crate::mesh::Coefficients;
+use crate::mesh::speed::{follows_omega, OmegaCoefficients};
+use crate::mesh::{Coefficients, CoefficientsError};
 use events::{DetectSettings, Event, EventType};
 use ranges::{ClassCounts, ClassRange};
 use rayon::prelude::*;
@@ -48,6 +49,18 @@ pub enum ReportError {
     /// The thread pool could not be built.
     #[error("thread pool: {0}")]
     ThreadPool(String),
+    /// A grid point's resolved sweep or coefficients, stored as JSON, do not decode.
+    #[error("{path}: {what} of grid point {grid} does not decode: {message}")]
+    Undecodable {
+        /// Results file.
+        path: String,
+        /// The dataset or attribute (`/grid` attribute `resolved_json`, …).
+        what: &'static str,
+        /// Grid point.
+        grid: usize,
+        /// The decoder's message.
+        message: String,
+    },
 }
 
 /// How the report is made.
@@ -175,6 +188,8 @@ fn source_name(p: &Path) -> String {
 /// A read input.
 struct Input {
     name: String,
+    /// The results directory's chain cache.
+    cache_dir: PathBuf,
     records: Records,
     sweeps: Vec<Option<SweepFile>>,
     coefficients: Vec<Option<Coefficients>>,
@@ -183,29 +198,20 @@ struct Input {
 
 fn read_input(p: &Path) -> Result<Input, ReportError> {
     let records = read_records(&results_file(p))?;
-    let sweeps: Vec<Option<SweepFile>> = records
-        .resolved_json
-        .iter()
-        .map(|j| serde_json::from_str(j).ok())
-        .collect();
-    let coefficients = records
-        .coefficients_json
-        .iter()
-        .map(|j| serde_json::from_str(j).ok())
-        .collect();
-    let reduce =
-        |g: usize, p: &Point, m: Vec<[f64; 2]>| match sweeps.get(g).and_then(|s| s.as_ref()) {
-            Some(s) => evidence::mesh_coupled(
-                &m,
-                p.omega,
-                p.period,
-                s.dynamics.support_stiffness,
-                s.dynamics.support_damping,
-            ),
-            None => m,
-        };
-    let series = series::series_of(&records, &reduce);
+    let sweeps = decode_all(
+        &records,
+        &records.resolved_json,
+        "/grid attribute resolved_json",
+    )?;
+    let coefficients = decode_all(
+        &records,
+        &records.coefficients_json,
+        "/grid attribute coefficients_json",
+    )?;
+    let series = series::series_of(&records);
+    let file = results_file(p);
     Ok(Input {
+        cache_dir: file.parent().unwrap_or(Path::new(".")).join("cache"),
         name: source_name(p),
         records,
         sweeps,
@@ -214,65 +220,106 @@ fn read_input(p: &Path) -> Result<Input, ReportError> {
     })
 }
 
-/// The point of an orbit, its multipliers reduced to the mesh-coupled ones.
-pub fn point_of_orbit(o: &Orbit, support_stiffness: f64, support_damping: f64) -> Point {
+/// Decode every grid point's JSON of `what`: None where nothing was stored (a grid point no
+/// unit of which is merged), an error naming the file and the attribute where it does not
+/// decode.
+fn decode_all<T: serde::de::DeserializeOwned>(
+    records: &Records,
+    texts: &[String],
+    what: &'static str,
+) -> Result<Vec<Option<T>>, ReportError> {
+    texts
+        .iter()
+        .enumerate()
+        .map(|(grid, j)| {
+            if j.is_empty() {
+                return Ok(None);
+            }
+            serde_json::from_str(j)
+                .map(Some)
+                .map_err(|e| ReportError::Undecodable {
+                    path: records.path.display().to_string(),
+                    what,
+                    grid,
+                    message: e.to_string(),
+                })
+        })
+        .collect()
+}
+
+/// The point of an orbit, with its mesh-coupled multipliers (the dynamics' exact split).
+pub fn point_of_orbit(o: &Orbit) -> Point {
     Point {
         omega: o.omega,
         class: o.class,
         period: o.period,
         lle: o.lle_per_tau,
         lle_spread: o.lle_spread,
-        multipliers: evidence::mesh_coupled(
-            &o.floquet,
-            o.omega,
-            o.period,
-            support_stiffness,
-            support_damping,
-        ),
+        multipliers: o.coupled_multipliers().to_vec(),
         amplitude: o.f_mesh_rms,
         extent: extent_of(&o.poincare),
         contact_loss: o.contact_loss_fraction,
         backside: o.backside_fraction,
         check: o.check,
+        verification: o.verification,
         state: o.final_state,
     }
 }
 
 /// Orbit runs of one grid point, with the coefficients and settings its sweep used (the
-/// sensitivity rerun off).
+/// sensitivity rerun off): the stored coefficients when they are fixed, the follow-omega
+/// table over the sweep's Ω range ([`OmegaCoefficients`], as the sweep built it) otherwise.
 pub struct GearProbe {
     model: Model,
+    table: OmegaCoefficients,
+    dynamics: crate::config::DynamicsConfig,
     settings: OrbitSettings,
     x0: [f64; 10],
-    support: (f64, f64),
 }
 
 impl GearProbe {
-    /// The probe of a grid point; None when its coefficients follow Ω (they are not stored).
-    pub fn new(sweep: &SweepFile, coefficients: &Coefficients) -> Option<GearProbe> {
-        let follows = sweep.dynamics.coefficients == CoefficientSource::Chain
-            && sweep.chain.speed == ChainSpeed::FollowOmega;
-        if follows {
-            return None;
-        }
+    /// The probe of a grid point: its sweep, the coefficients stored with it, and the cache of
+    /// its results directory (where a follow-omega sweep's chains are).
+    pub fn new(
+        sweep: &SweepFile,
+        coefficients: &Coefficients,
+        cache_dir: Option<&Path>,
+    ) -> Result<GearProbe, CoefficientsError> {
+        let table = if follows_omega(sweep) {
+            OmegaCoefficients::new(sweep, cache_dir)?
+        } else {
+            OmegaCoefficients::Fixed(coefficients.clone())
+        };
         let mut settings = OrbitSettings::from_config(&sweep.dynamics);
         settings.record.sensitivity = false;
-        Some(GearProbe {
+        Ok(GearProbe {
             model: Model::new(coefficients, &sweep.dynamics),
+            table,
+            dynamics: sweep.dynamics.clone(),
             settings,
             x0: initial_state(&sweep.dynamics),
-            support: (
-                sweep.dynamics.support_stiffness,
-                sweep.dynamics.support_damping,
-            ),
         })
+    }
+
+    /// The model at Ω.
+    fn model_at(&self, omega: f64) -> std::borrow::Cow<'_, Model> {
+        match &self.table {
+            OmegaCoefficients::Fixed(_) => std::borrow::Cow::Borrowed(&self.model),
+            OmegaCoefficients::Follow(_) => {
+                let c = self
+                    .table
+                    .at(omega)
+                    .expect("refinement brackets lie between two Ω of the sweep, inside its table");
+                std::borrow::Cow::Owned(Model::new(&c, &self.dynamics))
+            }
+        }
     }
 }
 
 impl Probe for GearProbe {
     fn run(&self, omega: f64, start: &[f64; 10]) -> Point {
-        let o = run_orbit(&self.model, &self.settings, omega, start);
-        point_of_orbit(&o, self.support.0, self.support.1)
+        let o = orbit_at(&self.model_at(omega), &self.settings, omega, start);
+        point_of_orbit(&o)
     }
 
     fn initial(&self) -> [f64; 10] {
@@ -315,7 +362,7 @@ fn bracket<'a>(input: &'a Input, e: &Event) -> Option<(&'a Point, &'a Point, Bra
 fn refine_all(input: &Input, evs: &mut [Event], opts: &ReportOptions) -> usize {
     let probes: Vec<Option<GearProbe>> = (0..input.records.grid_labels.len())
         .map(|g| match (&input.sweeps[g], &input.coefficients[g]) {
-            (Some(s), Some(c)) => GearProbe::new(s, c),
+            (Some(s), Some(c)) => GearProbe::new(s, c, Some(&input.cache_dir)).ok(),
             _ => None,
         })
         .collect();

@@ -3,7 +3,7 @@
 //! the tolerances and twice the record (`dynamics.record.sensitivity`) puts in another class.
 
 use super::series::{BranchKind, Series};
-use crate::dynamics::OrbitClass;
+use crate::dynamics::{OrbitClass, Verification};
 use serde::Serialize;
 
 /// The intervals of one class on one branch.
@@ -44,6 +44,12 @@ pub struct ClassCounts {
     pub changed: usize,
     /// Those Ω.
     pub changed_omega: Vec<f64>,
+    /// Periodic Ω.
+    pub periodic: usize,
+    /// Periodic Ω verified by shooting (near-critical included).
+    pub verified: usize,
+    /// Periodic Ω flagged near-critical (a mesh-coupled |λ| within the margin of 1).
+    pub near_critical: usize,
 }
 
 /// Sort key of a class label: P-1, P-2, …, then quasi-periodic, chaotic, unsettled,
@@ -104,11 +110,20 @@ pub fn ranges(series: &Series, source: &str) -> Vec<ClassRange> {
 pub fn counts(series: &Series, source: &str) -> ClassCounts {
     let mut counts: Vec<(String, usize)> = Vec::new();
     let (mut checked, mut changed_omega) = (0, Vec::new());
+    let (mut periodic, mut verified, mut near_critical) = (0, 0, 0);
     for p in &series.points {
         let l = p.label();
         match counts.iter_mut().find(|c| c.0 == l) {
             Some(c) => c.1 += 1,
             None => counts.push((l, 1)),
+        }
+        if p.periodic() {
+            periodic += 1;
+            verified += usize::from(matches!(
+                p.verification,
+                Verification::Verified | Verification::NearCritical
+            ));
+            near_critical += usize::from(p.verification == Verification::NearCritical);
         }
         if let Some((c, n)) = p.check {
             checked += 1;
@@ -128,5 +143,8 @@ pub fn counts(series: &Series, source: &str) -> ClassCounts {
         checked,
         changed: changed_omega.len(),
         changed_omega,
+        periodic,
+        verified,
+        near_critical,
     }
 }

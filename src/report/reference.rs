@@ -73,6 +73,7 @@ fn logistic_point(r: f64, x0: f64) -> Point {
         contact_loss: 0.0,
         backside: 0.0,
         check: None,
+        verification: crate::dynamics::Verification::Unchecked,
         state,
     }
 }
@@ -249,6 +250,7 @@ impl Probe for Duffing {
             contact_loss: 0.0,
             backside: 0.0,
             check: None,
+            verification: crate::dynamics::Verification::Unchecked,
             state,
         }
     }
@@ -329,6 +331,7 @@ pub fn synthetic_crisis() -> Series {
                 contact_loss: 0.0,
                 backside: 0.0,
                 check: None,
+                verification: crate::dynamics::Verification::Unchecked,
                 state: [0.0; 10],
             }
         })

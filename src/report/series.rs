@@ -4,7 +4,7 @@
 //! contact-loss and back-side fractions, the final state to continue from). Built from a
 //! results file, or by hand for the reference problems (logistic map, Duffing).
 
-use crate::dynamics::OrbitClass;
+use crate::dynamics::{OrbitClass, Verification};
 use crate::io::records::Records;
 use serde::Serialize;
 
@@ -58,7 +58,8 @@ pub struct Point {
     pub lle: f64,
     /// Its spread.
     pub lle_spread: f64,
-    /// The multipliers that decide stability and type ([`super::evidence::mesh_coupled`]).
+    /// The mesh-coupled multipliers, which alone decide stability and type (MODEL.md §11):
+    /// the exact split the dynamics stored (`/floquet_coupled`), never a guess.
     pub multipliers: Vec<[f64; 2]>,
     /// Amplitude measure (RMS mesh force for the gear).
     pub amplitude: f64,
@@ -70,6 +71,8 @@ pub struct Point {
     pub backside: f64,
     /// Class of the sensitivity rerun, when there was one.
     pub check: Option<(OrbitClass, u32)>,
+    /// How the class was checked (verified by shooting, near-critical, …).
+    pub verification: Verification,
     /// State to continue from (the final state at the section).
     pub state: [f64; 10],
 }
@@ -104,12 +107,6 @@ pub struct Series {
     pub points: Vec<Point>,
 }
 
-/// Multipliers of a point, reduced to those that decide (see [`super::evidence::mesh_coupled`]).
-pub type Reduce<'a> = &'a dyn Fn(&Point, Vec<[f64; 2]>) -> Vec<[f64; 2]>;
-
-/// The same, knowing the grid point.
-pub type ReduceAt<'a> = &'a dyn Fn(usize, &Point, Vec<[f64; 2]>) -> Vec<[f64; 2]>;
-
 /// The smallest and largest of the first coordinates of `pts` (NaN entries skipped).
 pub fn extent_of(pts: &[[f64; 2]]) -> [f64; 2] {
     pts.iter()
@@ -120,10 +117,12 @@ pub fn extent_of(pts: &[[f64; 2]]) -> [f64; 2] {
         })
 }
 
-/// The multipliers of `rec` at index `at` (NaN padding dropped).
-fn multipliers_at(rec: &Records, at: usize) -> Vec<[f64; 2]> {
+/// The mesh-coupled multipliers of `rec` at index `at`: those `/floquet_coupled` flags (the
+/// exact split of the dynamics; padding and the undriven bearing modes left out).
+fn coupled_multipliers_at(rec: &Records, at: usize) -> Vec<[f64; 2]> {
     let m = rec.floquet_len;
     (0..m)
+        .filter(|&k| rec.floquet_coupled.get(at * m + k) == Some(&1))
         .map(|k| {
             let i = (at * m + k) * 2;
             [rec.floquet[i], rec.floquet[i + 1]]
@@ -142,41 +141,41 @@ fn poincare_at(rec: &Records, at: usize) -> Vec<[f64; 2]> {
         .collect()
 }
 
-/// The point of `rec` at flat index `at`, its multipliers reduced by `reduce`.
-fn point_at(rec: &Records, at: usize, omega: f64, reduce: Reduce) -> Option<Point> {
+/// The point of `rec` at flat index `at`.
+fn point_at(rec: &Records, at: usize, omega: f64) -> Option<Point> {
     let class = OrbitClass::from_code(rec.class[at])?;
     let mut state = [0.0; 10];
     state.copy_from_slice(&rec.final_state[at * 10..at * 10 + 10]);
     let check = OrbitClass::from_code(rec.class_check[at]).map(|c| (c, rec.period_check[at]));
-    let mut p = Point {
+    Some(Point {
         omega,
         class,
         period: rec.period[at],
         lle: rec.lle[at],
         lle_spread: rec.lle_spread[at],
-        multipliers: Vec::new(),
+        multipliers: coupled_multipliers_at(rec, at),
         amplitude: rec.f_mesh_rms[at],
         extent: extent_of(&poincare_at(rec, at)),
         contact_loss: rec.contact_loss[at],
         backside: rec.backside[at],
         check,
+        verification: rec
+            .verification
+            .get(at)
+            .and_then(|&c| Verification::from_code(c))
+            .unwrap_or(Verification::Unchecked),
         state,
-    };
-    p.multipliers = reduce(&p, multipliers_at(rec, at));
-    Some(p)
+    })
 }
 
-/// Every (grid point, branch) series of `rec`; `reduce(g)` keeps the multipliers that decide
-/// (the mesh-coupled ones of grid point g). Ω not computed (class 0) are left out.
-pub fn series_of(rec: &Records, reduce: ReduceAt) -> Vec<Series> {
+/// Every (grid point, branch) series of `rec`. Ω not computed (class 0) are left out.
+pub fn series_of(rec: &Records) -> Vec<Series> {
     let mut out = Vec::new();
     for g in 0..rec.grid_labels.len() {
         for (b, name) in rec.branches.iter().enumerate() {
             let branch = BranchKind::from_name(name);
             let mut points: Vec<Point> = (0..rec.omega.len())
-                .filter_map(|i| {
-                    point_at(rec, rec.at(g, b, i), rec.omega[i], &|p, m| reduce(g, p, m))
-                })
+                .filter_map(|i| point_at(rec, rec.at(g, b, i), rec.omega[i]))
                 .collect();
             if branch == BranchKind::Down {
                 points.reverse();
@@ -190,4 +189,65 @@ pub fn series_of(rec: &Records, reduce: ReduceAt) -> Vec<Series> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One P-1 point whose ten multipliers are those of a 5-DOF orbit at Ω = 1.2, with one
+    /// mesh-coupled pair moved onto the undriven bearing-mode value 0.831761 ± 0.507110i (a
+    /// coupled multiplier crossing near the bearing modes): the old heuristic (drop the six
+    /// nearest that value) would have dropped it and kept a bearing pair; the stored exact
+    /// split keeps exactly the four flagged ones.
+    #[test]
+    fn the_report_keeps_the_multipliers_the_dynamics_flagged_coupled() {
+        let b = [0.831761, 0.507110];
+        let floquet: Vec<[f64; 2]> = vec![
+            [-0.792873, 0.500139],
+            [-0.792873, -0.500139],
+            [b[0] + 1e-9, b[1]],
+            [b[0] + 1e-9, -b[1]],
+            b,
+            [b[0], -b[1]],
+            b,
+            [b[0], -b[1]],
+            b,
+            [b[0], -b[1]],
+        ];
+        let rec = Records {
+            path: "t.h5".into(),
+            name: "t".into(),
+            overrides: vec![],
+            omega: vec![1.2],
+            branches: vec!["up".into()],
+            grid_keys: vec![],
+            grid_labels: vec![String::new()],
+            resolved_json: vec![String::new()],
+            coefficients_json: vec![String::new()],
+            wall_seconds_units: 0.0,
+            class: vec![1],
+            period: vec![1],
+            class_check: vec![0],
+            period_check: vec![0],
+            lle: vec![-0.005],
+            lle_spread: vec![0.0],
+            f_mesh_rms: vec![0.1],
+            contact_loss: vec![0.0],
+            backside: vec![0.0],
+            floquet: floquet.iter().flatten().copied().collect(),
+            floquet_coupled: vec![1, 1, 1, 1, 0, 0, 0, 0, 0, 0],
+            verification: vec![1],
+            floquet_len: 10,
+            poincare: vec![1.1, 0.0],
+            poincare_len: 1,
+            final_state: vec![0.0; 10],
+        };
+        let s = series_of(&rec);
+        let p = &s[0].points[0];
+        assert_eq!(p.multipliers, floquet[..4].to_vec());
+        assert_eq!(p.verification, Verification::Verified);
+        let d = crate::dynamics::floquet::dominant(&p.multipliers).unwrap();
+        assert_eq!(d.1, crate::dynamics::Critical::ComplexPair);
+    }
 }

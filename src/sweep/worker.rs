@@ -3,89 +3,70 @@
 //! order for a continuation unit (each Ω starts from the final state of the one before).
 
 use super::plan::Plan;
-use crate::config::{ChainSpeed, CoefficientSource, SweepFile};
-use crate::dynamics::{initial_state, run_orbit, Model, Orbit, OrbitSettings};
+use crate::config::SweepFile;
+use crate::continuation::orbit_at;
+use crate::dynamics::{initial_state, Model, Orbit, OrbitSettings};
 use crate::io::chunk::{ChunkData, RunFacts};
-use crate::mesh::{Coefficients, CoefficientsError, SpeedCoefficients};
+use crate::mesh::speed::OmegaCoefficients;
+use crate::mesh::{Coefficients, CoefficientsError};
 use crate::sweep::dir::ResultsDir;
 use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 
-/// Whether the grid point's coefficients follow Ω (`chain.speed = "follow-omega"`).
-pub fn follows_omega(sweep: &SweepFile) -> bool {
-    sweep.dynamics.coefficients == CoefficientSource::Chain
-        && sweep.chain.speed == ChainSpeed::FollowOmega
-}
+pub use crate::mesh::speed::follows_omega;
 
-/// The model of one grid point: fixed coefficients, or coefficients that follow Ω. Built
-/// once per grid point from its resolved sweep; every unit of the point borrows it.
+/// The model of one grid point: its coefficients as a function of Ω
+/// ([`OmegaCoefficients`]), built once per grid point from its resolved sweep; every unit of
+/// the point borrows it.
 pub struct GridModel<'a> {
     sweep: &'a SweepFile,
     /// The coefficients stored with the unit: fixed, or (follow-omega) those at mid-range.
     coefficients: Coefficients,
     fixed: Model,
-    follow: Option<SpeedCoefficients>,
+    table: OmegaCoefficients,
     settings: OrbitSettings,
 }
 
 impl<'a> GridModel<'a> {
     /// Build (and cache on disk) the coefficients of `sweep`'s grid point.
     pub fn new(sweep: &'a SweepFile, cache_dir: &Path) -> Result<GridModel<'a>, CoefficientsError> {
-        let cache = Some(cache_dir);
-        let range = (sweep.sweep.omega_min, sweep.sweep.omega_max);
-        let follow = if follows_omega(sweep) {
-            Some(SpeedCoefficients::new(sweep, cache, range)?)
-        } else {
-            None
-        };
-        let coefficients = match &follow {
-            Some(t) => {
-                // every Ω of the sweep lies in the table: orbit() cannot leave it
-                t.at_omega(sweep.sweep.omega(0))?;
-                t.at_omega(sweep.sweep.omega(sweep.sweep.points() - 1))?;
-                let mid = t.at_omega(0.5 * (range.0 + range.1))?;
-                mid.check_finite()?;
-                mid
-            }
-            None => Coefficients::from_sweep_in(sweep, cache)?.0,
-        };
+        let table = OmegaCoefficients::new(sweep, Some(cache_dir))?;
+        // every Ω of the sweep lies in the table's range: orbit() cannot leave it
+        let coefficients = table.stored((sweep.sweep.omega_min, sweep.sweep.omega_max))?;
         Ok(GridModel {
             sweep,
             fixed: Model::new(&coefficients, &sweep.dynamics),
             coefficients,
-            follow,
+            table,
             settings: OrbitSettings::from_config(&sweep.dynamics),
         })
+    }
+
+    /// The model at Ω (the fixed one, or the follow-omega table's at Ω).
+    fn model_at(&self, omega: f64) -> std::borrow::Cow<'_, Model> {
+        match &self.table {
+            OmegaCoefficients::Fixed(_) => std::borrow::Cow::Borrowed(&self.fixed),
+            OmegaCoefficients::Follow(_) => {
+                let c = self
+                    .table
+                    .at(omega)
+                    .expect("GridModel::new checked that the sweep's Ω range is tabulated");
+                std::borrow::Cow::Owned(Model::new(&c, &self.sweep.dynamics))
+            }
+        }
     }
 
     /// One Ω of a `shooting` sweep: Newton–shooting from `previous`, else from `start`
     /// ([`crate::continuation::next_orbit`]).
     fn orbit_shooting(&self, omega: f64, start: &[f64; 10], previous: Option<&Orbit>) -> Orbit {
-        let model = match &self.follow {
-            Some(t) => {
-                let c = t
-                    .at_omega(omega)
-                    .expect("GridModel::new checked that the sweep's Ω range is tabulated");
-                std::borrow::Cow::Owned(Model::new(&c, &self.sweep.dynamics))
-            }
-            None => std::borrow::Cow::Borrowed(&self.fixed),
-        };
+        let model = self.model_at(omega);
         crate::continuation::next_orbit(&model, &self.settings, omega, start, previous).0
     }
 
-    /// One Ω from `start`.
+    /// One Ω from `start`, its periodic label verified ([`orbit_at`]).
     fn orbit(&self, omega: f64, start: &[f64; 10]) -> Orbit {
-        match &self.follow {
-            Some(t) => {
-                let c = t
-                    .at_omega(omega)
-                    .expect("GridModel::new checked that the sweep's Ω range is tabulated");
-                let model = Model::new(&c, &self.sweep.dynamics);
-                run_orbit(&model, &self.settings, omega, start)
-            }
-            None => run_orbit(&self.fixed, &self.settings, omega, start),
-        }
+        orbit_at(&self.model_at(omega), &self.settings, omega, start)
     }
 }
 

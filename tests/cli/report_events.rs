@@ -131,3 +131,41 @@ fn a_sudden_change_of_a_chaotic_attractor_is_a_crisis() {
     );
     assert!(evs[1].bracket[0] < 1.295 && evs[1].bracket[1] > 1.295);
 }
+
+/// A follow-omega sweep's events are refined like any other (issue 22): the report's orbit
+/// runs take the coefficients at each Ω from the same table the sweep used
+/// (`mesh::speed::OmegaCoefficients`), where they used to be left unrefined. The isothermal
+/// chain at three speeds over 0.55–0.70, up and down: the low jump's fold and its grazing.
+#[test]
+fn a_follow_omega_sweeps_events_are_refined() {
+    use crate::common::*;
+    let tmp = tempfile::tempdir().unwrap();
+    let file = write_file(
+        tmp.path(),
+        "fo.toml",
+        "name = \"fo\"\n[dynamics]\ncoefficients = \"chain\"\n[chain]\nvariant = \"isothermal\"\n\
+         speed = \"follow-omega\"\nspeed_nodes = 3\n[sweep]\nomega_min = 0.55\nomega_max = 0.70\n\
+         omega_step = 0.01\nmode = \"shooting\"\ndirection = \"both\"\nsegment_len = 16\n",
+    );
+    let out = tmp.path().join("r");
+    run_ok(&["sweep", &file, "--out", out.to_str().unwrap(), "--no-plot"]);
+    let o = run_ok(&["report", out.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let events = v["events"].as_array().unwrap();
+    let typed: Vec<&serde_json::Value> = events
+        .iter()
+        .filter(|e| e["type"] != "hysteresis")
+        .collect();
+    assert!(
+        typed.iter().any(|e| e["type"] == "fold"),
+        "no fold found: {events:?}"
+    );
+    for e in &typed {
+        assert_eq!(e["refined"], true, "{e}");
+        let b = e["bracket"].as_array().unwrap();
+        let (lo, hi) = (b[0].as_f64().unwrap(), b[1].as_f64().unwrap());
+        let w = e["omega"].as_f64().unwrap();
+        assert!(w >= lo.min(hi) - 1e-12 && w <= lo.max(hi) + 1e-12, "{e}");
+    }
+    assert!(v["probes"].as_u64().unwrap() > 0);
+}

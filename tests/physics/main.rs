@@ -18,3 +18,4 @@ mod tehl_point;
 mod tehl_properties;
 mod tehl_thermal;
 mod tehl_validation;
+mod verified_classes;
