@@ -17,11 +17,14 @@ sizes["Hg"] = f["coefficients/gbar_a"].shape[1]
 sizes["U"] = int(f.attrs["units_total"])
 types = {"f64": np.float64, "u8": np.uint8, "u32": np.uint32, "u64": np.uint64, "str": object}
 
-rows = re.findall(r"^\| `(/[^`]+)` \| (\w+) \| ([\w,]+) \|", open(layout).read(), re.M)
+rows = re.findall(r"^\| `(/[^`]+)` \| (\w+) \| ([\w,]+) \| ([^\n]*)", open(layout).read(), re.M)
 assert len(rows) > 25, f"only {len(rows)} documented datasets parsed"
 documented = set()
-for name, typ, shape in rows:
+optional = "only with `dynamics.record.flash`"
+for name, typ, shape, meaning in rows:
     documented.add(name.lstrip("/"))
+    if optional in meaning and name not in f:
+        continue
     d = f[name]
     want = tuple(sizes[s] for s in shape.split(","))
     assert d.shape == want, f"{name}: shape {d.shape}, documented {want}"

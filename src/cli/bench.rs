@@ -84,6 +84,11 @@ pub const SECTIONS: &[Section] = &[
         run: shooting,
     },
     Section {
+        name: "flash",
+        about: "the flash temperature under the dynamic load: its film table, and the post-processing per Omega against the orbit itself",
+        run: flash,
+    },
+    Section {
         name: "chain",
         about: "the TEHL chain of the seed operating point over one mesh period",
         run: chain,
@@ -473,6 +478,57 @@ fn shooting() -> anyhow::Result<()> {
         "seed-quick, {n} Omega on one core: unverified continuation {t_default:.1} s, verified shooting {t_shoot:.1} s: speed-up {:.1}x",
         t_default / t_shoot
     );
+    Ok(())
+}
+
+fn flash() -> anyhow::Result<()> {
+    use crate::mesh::flash::FlashModel;
+    let sweep = crate::config::SweepFile::from_toml_str(
+        "name = \"bench\"\n[dynamics]\ncoefficients = \"chain\"\nf_m = 0.1\n",
+    )?;
+    let t = Instant::now();
+    let fm = FlashModel::new(&sweep)?;
+    println!(
+        "film table over load factors {:?} ({} film table check: dT {:.2e}): {:.1} s",
+        fm.load_factors,
+        fm.check.points,
+        fm.check.dt_flash_rel_err,
+        t.elapsed().as_secs_f64()
+    );
+    let coeffs = crate::mesh::Coefficients::from_sweep(&sweep)?;
+    let model = Model::new(&coeffs, &sweep.dynamics);
+    let settings = OrbitSettings::from_config(&sweep.dynamics);
+    let x0 = crate::dynamics::initial_state(&sweep.dynamics);
+    for omega in [1.2, 1.35, 1.82, 2.0] {
+        let t = Instant::now();
+        let o = crate::continuation::orbit_at(&model, &settings, omega, &x0);
+        let t_orbit = t.elapsed().as_secs_f64();
+        let periods = if o.class == crate::dynamics::OrbitClass::Periodic {
+            o.period.max(1)
+        } else {
+            settings.record.recorded_periods
+        };
+        let t = Instant::now();
+        let tr =
+            crate::dynamics::mesh_force_samples(&model, &settings, omega, &o.final_state, periods)
+                .map_err(|e| anyhow!(e))?;
+        let t_samples = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let r = fm.record(omega, sweep.dynamics.f_a, &tr.tau, &tr.force);
+        let t_read = t.elapsed().as_secs_f64();
+        println!(
+            "Omega {omega}: {} orbit {:.1} ms; flash {:.1} ms ({periods} periods integrated {:.1} ms, {} samples read {:.1} ms) = {:.0} % of the orbit; peak load factor {:.2}, dT flash {:.1} K",
+            o.class_label(),
+            t_orbit * 1e3,
+            (t_samples + t_read) * 1e3,
+            t_samples * 1e3,
+            tr.force.len(),
+            t_read * 1e3,
+            100.0 * (t_samples + t_read) / t_orbit,
+            r.load_factor_peak,
+            r.flash_peak_k
+        );
+    }
     Ok(())
 }
 

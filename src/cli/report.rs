@@ -133,6 +133,12 @@ fn print_text(r: &report::Report, sens: Option<&[sensitivity::ParameterRow]>) {
     if r.study.is_some() {
         println!("\nThe study's events:\n{}", markdown::study(r));
     }
+    if !r.scuffing.is_empty() {
+        println!(
+            "\nScuffing safety below the threshold:\n{}",
+            markdown::scuffing(r)
+        );
+    }
     if let Some(rows) = sens {
         println!(
             "\nWhich event moves most per parameter:\n{}",

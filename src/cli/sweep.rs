@@ -86,6 +86,12 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         let data = crate::io::results::read_bifurcation(&r.path)?;
         crate::plot::bifurcation::draw(&data, &dir.figure_path())?;
         println!("figure: {}", dir.figure_path().display());
+        if plan.grid.iter().any(|p| p.sweep.dynamics.record.flash) {
+            let png = dir.figure_path().with_file_name("flash.png");
+            let flash = crate::io::results::read_flash(&r.path)?;
+            crate::plot::flash::draw(&flash, &png)?;
+            println!("figure: {}", png.display());
+        }
     }
     Ok(())
 }

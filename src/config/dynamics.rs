@@ -246,6 +246,10 @@ pub struct RecordConfig {
     /// `near-critical` (default 0.01: the mode decays by less than 1 % per period, so the
     /// transient's Poincaré points carry it for hundreds of periods; 0–0.5).
     pub near_critical_margin: f64,
+    /// Record the dynamic load factor, the flash temperature under the dynamic mesh load and
+    /// the scuffing safety factor per Ω (MODEL.md §13; `[flash]`; default false). Needs
+    /// `chain.speed = "fixed"`: the film table is solved at the operating speed.
+    pub flash: bool,
 }
 
 impl Default for RecordConfig {
@@ -265,6 +269,7 @@ impl Default for RecordConfig {
             sensitivity: false,
             verify: true,
             near_critical_margin: 0.01,
+            flash: false,
         }
     }
 }

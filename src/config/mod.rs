@@ -8,6 +8,7 @@
 
 mod chain;
 mod dynamics;
+mod flash;
 mod gear;
 mod lubricant;
 mod sweep;
@@ -18,6 +19,7 @@ pub use dynamics::{
     CoefficientSource, DynamicsConfig, DynamicsModel, ExplicitHarmonics, Harmonics, InitialConfig,
     IntegratorConfig, RecordConfig, MAX_RECORDED, MAX_TRANSIENT,
 };
+pub use flash::FlashConfig;
 pub use gear::{Curvature, GearConfig, OperatingConfig, SolidsConfig, StiffnessConfig};
 pub use lubricant::{FrictionConfig, FrictionModel, LubricantConfig, Rheology, ViscosityLaw};
 pub use sweep::{Direction, SweepConfig, SweepMode, MAX_OMEGA_POINTS};
@@ -64,6 +66,9 @@ pub struct SweepFile {
     /// Dimensionless dynamics (MODEL.md §9–10).
     #[serde(default)]
     pub dynamics: DynamicsConfig,
+    /// The flash temperature under the dynamic load and the scuffing indicator (MODEL.md §13).
+    #[serde(default)]
+    pub flash: FlashConfig,
     /// The Ω range and how it is swept.
     #[serde(default)]
     pub sweep: SweepConfig,
@@ -210,6 +215,14 @@ impl SweepFile {
         self.tehl.validate()?;
         self.chain.validate()?;
         self.dynamics.validate()?;
+        self.flash.validate()?;
+        if self.dynamics.record.flash && self.chain.speed == ChainSpeed::FollowOmega {
+            return Err(Invalid::new(
+                "dynamics.record.flash",
+                "needs chain.speed = \"fixed\": the flash temperature's film table is solved at \
+                 the operating speed (operating.speed_rpm), not at every Ω's",
+            ));
+        }
         self.sweep.validate()?;
         validate_grid(&self.grid)
     }

@@ -24,7 +24,7 @@ pub use dp5::{Dp5, IntegrationError, StepCounts, Tolerances};
 pub use floquet::Critical;
 pub use model::Model;
 pub use orbit::{
-    initial_state, run_orbit, run_orbit_traced, DynamicsError, Orbit, OrbitSettings, OrbitStatus,
-    Trace,
+    initial_state, mesh_force_samples, run_orbit, run_orbit_traced, DynamicsError, Orbit,
+    OrbitSettings, OrbitStatus, Trace,
 };
 pub use system::System;

@@ -277,6 +277,40 @@ pub struct Trace {
     pub force: Vec<f64>,
 }
 
+/// The mesh force of `periods` forcing periods from the section state `x0` (τ = 0, mesh phase
+/// 0), sampled uniformly `record.samples_per_period` times per period as the record's
+/// statistics are: what post-processing of a recorded orbit reads (the flash temperature
+/// under the dynamic load, MODEL.md §13, in `mesh::flash`). A P-n orbit's final state is on
+/// the orbit, so n periods from it are the whole orbit.
+pub fn mesh_force_samples(
+    model: &Model,
+    settings: &OrbitSettings,
+    omega: f64,
+    x0: &[f64; DIM],
+    periods: u32,
+) -> Result<Trace, DynamicsError> {
+    let sys = model.at(omega);
+    let mut dp: Dp5<DIM> = Dp5::new(&sys, 0.0, x0, settings.tol, DIM);
+    dp.set_events(settings.events);
+    dp.set_norm_count(model.active().len());
+    let m = settings.record.samples_per_period;
+    let mut out = *x0;
+    let mut trace = Trace::default();
+    for k in 0..periods as u64 {
+        for j in 0..m {
+            let t = sample_tau(0.0, omega, k, j, m);
+            dp.advance_to(&sys, t, &mut out, DIM)
+                .map_err(|e| DynamicsError::from_integration(e, omega, 0))?;
+            let ms = model.mesh(omega, t, &out);
+            trace.tau.push(t);
+            trace.p.push(ms.p);
+            trace.dp.push(ms.dp);
+            trace.force.push(ms.force);
+        }
+    }
+    Ok(trace)
+}
+
 /// What has been done so far; a failure reports it.
 struct Progress {
     accepted: u64,

@@ -13,6 +13,7 @@
 use super::columns::{fold_str, Column, Values, DIGEST_START};
 use super::{attr_num, attr_str, h5err, read_attr_num, read_attr_str, IoError};
 use crate::dynamics::Orbit;
+use crate::mesh::flash::FlashRecord;
 use crate::mesh::Coefficients;
 use std::path::{Path, PathBuf};
 
@@ -55,8 +56,42 @@ pub struct ChunkData {
     pub coefficients: Coefficients,
     /// The per-Ω records, in the order of `meta.omega_index`.
     pub orbits: Vec<Orbit>,
+    /// The flash temperature under the dynamic load of each Ω (`dynamics.record.flash`;
+    /// empty when off), in the same order.
+    pub flash: Vec<FlashRecord>,
     /// Run facts.
     pub facts: RunFacts,
+}
+
+/// Names of the flash-temperature columns (MODEL.md §13), present in a chunk when
+/// `dynamics.record.flash` is on.
+pub const FLASH_COLUMNS: [&str; 6] = [
+    "load_factor_peak",
+    "load_factor_rms",
+    "flash_peak_k",
+    "contact_temperature_peak_k",
+    "scuffing_safety",
+    "flash_outside_fraction",
+];
+
+/// The flash-temperature columns of `records` (leading dimension `records.len()`).
+pub fn flash_columns(records: &[FlashRecord]) -> Vec<Column> {
+    let get: [fn(&FlashRecord) -> f64; 6] = [
+        |r| r.load_factor_peak,
+        |r| r.load_factor_rms,
+        |r| r.flash_peak_k,
+        |r| r.contact_temperature_peak_k,
+        |r| r.scuffing_safety,
+        |r| r.outside_fraction,
+    ];
+    FLASH_COLUMNS
+        .iter()
+        .zip(get)
+        .map(|(name, f)| {
+            let v = records.iter().map(f).collect();
+            Column::new(name, records.len(), &[], Values::F64(v))
+        })
+        .collect()
 }
 
 /// The per-Ω record columns of `orbits` (leading dimension `orbits.len()`). Poincaré points
@@ -222,7 +257,11 @@ fn fill_chunk(file: &hdf5::File, data: &ChunkData, path: &Path) -> Result<(), Io
     let n = m.omega_index.len();
     let index = Column::new("omega_index", n, &[], Values::U32(m.omega_index.clone()));
     index.write(file, path)?;
-    let columns = orbit_columns(&data.orbits);
+    let mut columns = orbit_columns(&data.orbits);
+    if !data.flash.is_empty() {
+        columns.extend(flash_columns(&data.flash));
+    }
+    attr_num(file, "flash", u8::from(!data.flash.is_empty()), path)?;
     for c in &columns {
         c.write(file, path)?;
     }
@@ -291,7 +330,11 @@ pub fn read_chunk(path: &Path, expect: &ChunkMeta, omega: &[f64]) -> Result<Chun
     })?;
     let n = meta.omega_index.len();
     let mut columns = Vec::new();
-    for template in orbit_columns(&[]) {
+    let mut templates = orbit_columns(&[]);
+    if read_attr_num::<u8>(&file, "flash", path).unwrap_or(0) == 1 {
+        templates.extend(flash_columns(&[]));
+    }
+    for template in templates {
         let c = Column::read(&file, &template.name, &template.values, path)?;
         if c.shape.first() != Some(&n) || c.values.len() != c.shape.iter().product::<usize>() {
             return Err(bad(format!(

@@ -243,6 +243,12 @@ fn attachments(file: &hdf5::File, path: &Path) -> Result<Attachments, IoError> {
         "grid/values".into(),
         vec!["grid_point".into(), "grid/key".into()],
     ));
+    if file.link_exists("speed_rpm") {
+        out.push((
+            "speed_rpm".into(),
+            vec!["grid_point".into(), "omega".into()],
+        ));
+    }
     let coeffs = file.group("coefficients").map_err(h5err(path))?;
     for name in coeffs.member_names().map_err(h5err(path))? {
         let full = format!("coefficients/{name}");

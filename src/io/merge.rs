@@ -16,7 +16,7 @@
 //! (the file records which are, `units_merged_mask`); the copy is committed like a new file,
 //! so a merge killed half-way leaves the old `results.h5` as it was.
 
-use super::chunk::{orbit_columns, ChunkRead};
+use super::chunk::{flash_columns, orbit_columns, ChunkRead};
 use super::columns::{create_dataset, write_block, Column, Storage, Values};
 use super::pending::PendingH5;
 use super::results::{ResultsHeader, RESULTS_FORMAT};
@@ -70,9 +70,13 @@ pub struct ResultsWriter {
 }
 
 /// The record datasets' names, types and row shapes (the chunk columns but `omega`), the
-/// Poincaré row `width` points long.
-fn templates(width: usize) -> Vec<(String, Values, Vec<usize>)> {
-    orbit_columns(&[])
+/// Poincaré row `width` points long; the flash columns too when `flash`.
+fn templates(width: usize, flash: bool) -> Vec<(String, Values, Vec<usize>)> {
+    let mut columns = orbit_columns(&[]);
+    if flash {
+        columns.extend(flash_columns(&[]));
+    }
+    columns
         .into_iter()
         .filter(|c| c.name != "omega")
         .map(|c| {
@@ -171,7 +175,7 @@ impl ResultsWriter {
     /// Every record dataset, empty, and the static parts (attributes, Ω, the grid).
     fn create_layout(&mut self) -> Result<(), IoError> {
         let (file, tmp, lead) = (self.file().clone(), self.tmp.clone(), self.lead());
-        for (name, like, row) in templates(self.header.poincare_width) {
+        for (name, like, row) in templates(self.header.poincare_width, self.header.flash) {
             let st = storage(lead, &row, &like, name == "poincare");
             let ds = create_dataset(&file, &name, &like, &st, &tmp)?;
             self.records.push(Record { name, ds, row });
@@ -200,7 +204,7 @@ impl ResultsWriter {
     /// Open the record datasets of a copied results file and read what it has merged.
     fn reopen_layout(&mut self) -> Result<(), IoError> {
         let (file, tmp) = (self.file().clone(), self.tmp.clone());
-        for (name, _, row) in templates(0) {
+        for (name, _, row) in templates(0, self.header.flash) {
             let ds = file.dataset(&name).map_err(h5err(&tmp))?;
             let row = if name == "poincare" {
                 ds.shape()[3..].to_vec()
@@ -376,8 +380,33 @@ impl ResultsWriter {
         }
         Column::new("units_merged_mask", mask.len(), &[], Values::U8(mask)).write(&file, &tmp)?;
         self.write_coefficients(&file, &tmp)?;
+        self.write_speed(&file, &tmp)?;
         let h = &self.header;
         super::dims::attach_all(&file, &h.branches, &h.grid_keys, &tmp)
+    }
+
+    /// `/speed_rpm` [G, N]: the pinion speed of every Ω, n1 = Ω ω_n / z1 (MODEL.md §9, the
+    /// grid point's ω_n from its merged coefficients; NaN where none merged).
+    fn write_speed(&self, file: &hdf5::File, path: &Path) -> Result<(), IoError> {
+        let omega = &self.header.omega;
+        let mut v = Vec::with_capacity(self.coefficients.len() * omega.len());
+        for (g, c) in self.coefficients.iter().enumerate() {
+            let z1 = self.header.teeth_pinion.get(g).copied().unwrap_or(0);
+            v.extend(omega.iter().map(|&w| match c {
+                Some(c) if z1 > 0 => crate::mesh::speed::rpm_at(w, c.omega_n_rad_per_s, z1),
+                _ => f64::NAN,
+            }));
+        }
+        if file.link_exists("speed_rpm") {
+            file.unlink("speed_rpm").map_err(h5err(path))?;
+        }
+        Column::new(
+            "speed_rpm",
+            self.coefficients.len(),
+            &[omega.len()],
+            Values::F64(v),
+        )
+        .write(file, path)
     }
 
     fn write_coefficients(&self, file: &hdf5::File, path: &Path) -> Result<(), IoError> {

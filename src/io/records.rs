@@ -56,6 +56,13 @@ pub struct Records {
     /// How each class was checked [G, B, N] (`dynamics::Verification` codes; 0 in files
     /// written before the column existed).
     pub verification: Vec<u8>,
+    /// Scuffing safety factors [G, B, N] (empty unless `dynamics.record.flash`).
+    pub scuffing_safety: Vec<f64>,
+    /// Peak flash temperature rises under the dynamic load, K [G, B, N] (empty unless
+    /// `dynamics.record.flash`).
+    pub flash_peak_k: Vec<f64>,
+    /// Peak dynamic load factors [G, B, N] (empty unless `dynamics.record.flash`).
+    pub load_factor_peak: Vec<f64>,
     /// M.
     pub floquet_len: usize,
     /// Poincaré points [G, B, N, R, 2].
@@ -90,6 +97,13 @@ pub fn read_records(path: &Path) -> Result<Records, IoError> {
     };
     let u8s = |name: &str| file.dataset(name).and_then(|d| d.read_raw::<u8>());
     let u32s = |name: &str| file.dataset(name).and_then(|d| d.read_raw::<u32>());
+    let optional = |name: &str| -> Result<Vec<f64>, IoError> {
+        if file.link_exists(name) {
+            f64s(name)
+        } else {
+            Ok(Vec::new())
+        }
+    };
     let class = u8s("class").map_err(h5err(path))?;
     let n = class.len();
     let grid = file.group("grid").map_err(h5err(path))?;
@@ -121,6 +135,9 @@ pub fn read_records(path: &Path) -> Result<Records, IoError> {
         floquet: f64s("floquet")?,
         floquet_coupled: u8s("floquet_coupled").map_err(h5err(path))?,
         verification: u8s("verification").unwrap_or_else(|_| vec![0; n]),
+        scuffing_safety: optional("scuffing_safety")?,
+        flash_peak_k: optional("flash_peak_k")?,
+        load_factor_peak: optional("load_factor_peak")?,
         floquet_len: trailing("floquet")?,
         poincare: f64s("poincare")?,
         poincare_len: trailing("poincare")?,

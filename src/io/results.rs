@@ -48,6 +48,11 @@ pub struct ResultsHeader {
     /// Poincaré points per Ω the plan records (the largest over grid points): the first width
     /// of `/poincare`, which grows if a record is longer and ends as long as the longest.
     pub poincare_width: usize,
+    /// Whether any grid point records the flash temperature (`dynamics.record.flash`): the
+    /// flash datasets are created (NaN where a grid point does not record them).
+    pub flash: bool,
+    /// Pinion teeth z1 of each grid point (the physical speed of Ω, `/speed_rpm`) [G].
+    pub teeth_pinion: Vec<u32>,
 }
 
 /// What a results file says about its merge.
@@ -191,5 +196,60 @@ pub fn read_bifurcation(path: &Path) -> Result<BifurcationData, IoError> {
             .dataset("period")
             .and_then(|d| d.read_raw::<u32>())
             .map_err(h5err(path))?,
+    })
+}
+
+/// The flash-temperature records of a results file (MODEL.md §13; `dynamics.record.flash`),
+/// each [G, B, N] but `speed_rpm` [G, N].
+#[derive(Debug, Clone)]
+pub struct FlashData {
+    /// Sweep name.
+    pub name: String,
+    /// Ω values [N].
+    pub omega: Vec<f64>,
+    /// Branch names [B].
+    pub branches: Vec<String>,
+    /// Grid labels [G].
+    pub grid_labels: Vec<String>,
+    /// Pinion speed of each Ω, r/min [G, N].
+    pub speed_rpm: Vec<f64>,
+    /// Peak mesh force over the static one.
+    pub load_factor_peak: Vec<f64>,
+    /// RMS mesh force over the static one.
+    pub load_factor_rms: Vec<f64>,
+    /// Largest flash temperature rise, K.
+    pub flash_peak_k: Vec<f64>,
+    /// Scuffing safety factor.
+    pub scuffing_safety: Vec<f64>,
+}
+
+/// Read the flash-temperature records of `path`; a Layout error when the sweep did not record
+/// them.
+pub fn read_flash(path: &Path) -> Result<FlashData, IoError> {
+    let file = hdf5::File::open(path).map_err(h5err(path))?;
+    if !file.link_exists("flash_peak_k") {
+        return Err(IoError::Layout {
+            path: path.display().to_string(),
+            message: "no flash-temperature records: the sweep ran without \
+                      dynamics.record.flash = true"
+                .into(),
+        });
+    }
+    let f64s = |name: &str| -> Result<Vec<f64>, IoError> {
+        file.dataset(name)
+            .and_then(|d| d.read_raw::<f64>())
+            .map_err(h5err(path))
+    };
+    let grid = file.group("grid").map_err(h5err(path))?;
+    Ok(FlashData {
+        name: read_attr_str(&file, "sweep_name", path)?,
+        omega: f64s("omega")?,
+        branches: read_attr_str_list(&file, "branches", path)?,
+        grid_labels: read_attr_str_list(&grid, "labels", path)?,
+        speed_rpm: f64s("speed_rpm")?,
+        load_factor_peak: f64s("load_factor_peak")?,
+        load_factor_rms: f64s("load_factor_rms")?,
+        flash_peak_k: f64s("flash_peak_k")?,
+        scuffing_safety: f64s("scuffing_safety")?,
     })
 }

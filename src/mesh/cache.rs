@@ -58,6 +58,37 @@ fn entry(dir: &Path, key: &str) -> PathBuf {
     dir.join(format!("chain-{key}.bin"))
 }
 
+/// The flash model of `sweep` (`mesh::flash`, its film table over the `[flash]` load
+/// factors), from `dir` when cached, else solved and stored there; keyed like the chain (its
+/// inputs and the build) plus the `[flash]` table.
+pub fn flash_cached(
+    dir: Option<&Path>,
+    sweep: &SweepFile,
+) -> Result<(super::flash::FlashModel, CacheOutcome), ChainError> {
+    let Some(dir) = dir else {
+        return Ok((super::flash::FlashModel::new(sweep)?, CacheOutcome::Miss));
+    };
+    #[derive(Serialize)]
+    struct FlashKey<'a> {
+        chain: String,
+        flash: &'a crate::config::FlashConfig,
+    }
+    // the table is thermal whatever the dynamics' chain variant: one entry for every variant
+    let mut thermal = sweep.clone();
+    thermal.chain.variant = Variant::Thermal;
+    let key = crate::durable::hash_json(&FlashKey {
+        chain: key(&thermal, Variant::Thermal),
+        flash: &sweep.flash,
+    });
+    let path = dir.join(format!("flash-{key}.bin"));
+    if let Some(r) = read(&path, &key) {
+        return Ok((r, CacheOutcome::Hit));
+    }
+    let r = super::flash::FlashModel::new(sweep)?;
+    let _ = write(&path, &key, &r);
+    Ok((r, CacheOutcome::Miss))
+}
+
 /// The chain of `sweep` for `variant`, from `dir` when cached, else computed and stored
 /// there. Without a directory it is always computed.
 pub fn chain_cached(
@@ -88,7 +119,7 @@ struct Entry {
     payload: Vec<u8>,
 }
 
-fn read(path: &Path, key: &str) -> Option<ChainResult> {
+fn read<T: serde::de::DeserializeOwned>(path: &Path, key: &str) -> Option<T> {
     let bytes = std::fs::read(path).ok()?;
     let cfg = bincode::config::standard();
     let (e, _): (Entry, _) = bincode::serde::decode_from_slice(&bytes, cfg).ok()?;
@@ -100,7 +131,7 @@ fn read(path: &Path, key: &str) -> Option<ChainResult> {
         .map(|(r, _)| r)
 }
 
-fn write(path: &Path, key: &str, r: &ChainResult) -> std::io::Result<()> {
+fn write<T: Serialize>(path: &Path, key: &str, r: &T) -> std::io::Result<()> {
     std::fs::create_dir_all(path.parent().expect("cache entry has a parent"))?;
     let payload = encode(r)?;
     let entry = Entry {

@@ -444,6 +444,31 @@ fn with_film(
     Ok(r)
 }
 
+/// The thermal film table of `sweep`'s operating point over the path of contact and the loads
+/// per unit length `[w_lo, w_hi]` (N/m) at `load_nodes` Chebyshev loads, checked and refined
+/// like the chain's own table ([`checked_table`]): what the flash temperature under the
+/// dynamic load reads (MODEL.md §13, `mesh::flash`).
+pub fn thermal_table_over(
+    sweep: &SweepFile,
+    (w_lo, w_hi): (f64, f64),
+    load_nodes: usize,
+) -> Result<(FilmTable, TableCheck), ChainError> {
+    let g = GearPair::new(&sweep.gear)?;
+    let lubricant = Lubricant::new(&sweep.lubricant, &sweep.solids);
+    let model = FilmModel {
+        gear: &g,
+        omega1: kinematics::omega_from_rpm(sweep.operating.speed_rpm),
+        curvature: sweep.gear.curvature,
+        lubricant: &lubricant,
+        thermal: true,
+        solves: Cell::new(0),
+    };
+    let mut wide = sweep.clone();
+    wide.chain.table_load_nodes = load_nodes;
+    let (table, check, _) = checked_table(&wide, &model, &g, &[w_lo, w_hi])?;
+    Ok((table, check))
+}
+
 /// The table and its check, refined while the check or one of a thermal table's solves
 /// fails: first a finer film (thermal, `chain.max_film_layers`), then more nodes per side
 /// (`chain.max_table_nodes_per_side`); also the solver of the table that passed.

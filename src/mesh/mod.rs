@@ -8,6 +8,7 @@ pub mod cache;
 pub mod chain;
 mod coefficients;
 pub mod critical;
+pub mod flash;
 pub mod friction;
 pub mod speed;
 pub mod table;

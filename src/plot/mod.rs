@@ -6,6 +6,7 @@ pub mod bifurcation;
 pub mod chain;
 pub mod chain_speed;
 pub mod continuation;
+pub mod flash;
 pub mod mesh;
 pub mod orbit;
 pub mod report;

@@ -288,5 +288,77 @@ pub fn full(r: &Report) -> String {
         s += "\nThe study's §7 events against the nearest computed event (jump and fold answer each other):\n\n";
         s += &study(r);
     }
+    let flash = flash_table(r);
+    if !flash.is_empty() {
+        s += "\nThe dynamic load and the flash temperature under it (MODEL.md §13): the largest load factor (mesh force over the static one), the largest flash temperature rise and the smallest scuffing safety factor over Ω, with where:\n\n";
+        s += &flash;
+    }
+    if !r.scuffing.is_empty() {
+        s += "\nScuffing risk under the dynamic load (MODEL.md §13): the Ω ranges whose safety factor (T_s − T0)/(T_c − T0) is below the threshold:\n\n";
+        s += &scuffing(r);
+    }
+    s
+}
+
+/// Per column and branch, the extremes of the flash records (empty when no column has them).
+pub fn flash_table(r: &Report) -> String {
+    if r.flash.is_empty() {
+        return String::new();
+    }
+    let mut s = header("", r);
+    for b in branches(r) {
+        let mut cells = vec![format!("{} sweep", b.name())];
+        for c in &r.columns {
+            let x = r
+                .flash
+                .iter()
+                .find(|x| x.source == c.source && x.grid == c.grid && x.branch == b);
+            cells.push(x.map_or("—".into(), |x| {
+                format!(
+                    "λ max {:.2} at {:.4}; ΔT max {:.1} K at {:.4}; safety min {:.2} at {:.4}",
+                    x.load_factor[0],
+                    x.load_factor[1],
+                    x.flash_k[0],
+                    x.flash_k[1],
+                    x.safety[0],
+                    x.safety[1]
+                )
+            }));
+        }
+        s += &row(&cells);
+    }
+    s
+}
+
+/// The scuffing ranges as a table.
+pub fn scuffing(r: &Report) -> String {
+    let mut s = row(&[
+        "source, grid point".to_string(),
+        "branch".into(),
+        "Ω range".into(),
+        "lowest safety (at Ω)".into(),
+        "peak ΔT flash, K".into(),
+        "threshold".into(),
+    ]);
+    s += &row(&vec!["---".to_string(); 6]);
+    for x in &r.scuffing {
+        let who = if x.grid_point.is_empty() {
+            x.source.clone()
+        } else {
+            format!("{}, {}", x.source, x.grid_point)
+        };
+        s += &row(&[
+            who,
+            x.branch.name().to_string(),
+            format!(
+                "{:.4}–{:.4}",
+                x.omega[0].min(x.omega[1]),
+                x.omega[0].max(x.omega[1])
+            ),
+            format!("{:.2} ({:.4})", x.min_safety, x.at_omega),
+            format!("{:.1}", x.flash_peak_k),
+            format!("{:.2}", x.threshold),
+        ]);
+    }
     s
 }

@@ -14,6 +14,7 @@ pub mod markdown;
 pub mod ranges;
 pub mod reference;
 pub mod refine;
+pub mod scuffing;
 pub mod sensitivity;
 pub mod series;
 pub mod study;
@@ -146,6 +147,14 @@ pub struct Report {
     /// The study's events against the computed ones (with `--study`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub study: Option<Vec<study::StudyRow>>,
+    /// The Ω ranges whose scuffing safety falls below `flash.safety_threshold` (sweeps with
+    /// `dynamics.record.flash`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub scuffing: Vec<scuffing::ScuffingRange>,
+    /// The extremes of the flash records per grid point and branch (sweeps with
+    /// `dynamics.record.flash`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub flash: Vec<scuffing::FlashExtremes>,
     /// Orbit runs spent refining.
     pub probes: usize,
     /// Refinement tolerance in Ω (0 when not refined).
@@ -262,6 +271,9 @@ pub fn point_of_orbit(o: &Orbit) -> Point {
         backside: o.backside_fraction,
         check: o.check,
         verification: o.verification,
+        safety: f64::NAN,
+        flash_k: f64::NAN,
+        load_factor: f64::NAN,
         state: o.final_state,
     }
 }
@@ -476,7 +488,11 @@ pub fn build(paths: &[PathBuf], opts: &ReportOptions) -> Result<Report, ReportEr
         })
         .collect();
     let table = table::table(&columns, &events, &labels);
+    let scuffing = inputs.iter().flat_map(scuffing_of).collect();
+    let flash = inputs.iter().flat_map(flash_of).collect();
     Ok(Report {
+        scuffing,
+        flash,
         sources: inputs.iter().map(summary).collect(),
         columns,
         events,
@@ -487,6 +503,55 @@ pub fn build(paths: &[PathBuf], opts: &ReportOptions) -> Result<Report, ReportEr
         probes,
         tol: if opts.refine { opts.tol } else { 0.0 },
     })
+}
+
+/// The scuffing ranges of an input's series (none when it did not record the flash
+/// temperature), each grid point against its own `flash.safety_threshold`.
+fn scuffing_of(i: &Input) -> Vec<scuffing::ScuffingRange> {
+    let mut out = Vec::new();
+    for se in &i.series {
+        let threshold = i
+            .sweeps
+            .get(se.grid)
+            .and_then(|s| s.as_ref())
+            .map_or(1.5, |s| s.flash.safety_threshold);
+        let omega: Vec<f64> = se.points.iter().map(|p| p.omega).collect();
+        let safety: Vec<f64> = se.points.iter().map(|p| p.safety).collect();
+        let flash: Vec<f64> = se.points.iter().map(|p| p.flash_k).collect();
+        for r in scuffing::ranges_below(&omega, &safety, threshold) {
+            out.push(scuffing::range(
+                &i.name,
+                se.grid,
+                &se.grid_label,
+                se.branch,
+                &omega,
+                &safety,
+                &flash,
+                r,
+                threshold,
+            ));
+        }
+    }
+    out
+}
+
+/// The flash extremes of an input's series (none when it did not record them).
+fn flash_of(i: &Input) -> Vec<scuffing::FlashExtremes> {
+    i.series
+        .iter()
+        .filter_map(|se| {
+            let col = |get: fn(&Point) -> f64| -> Vec<f64> { se.points.iter().map(get).collect() };
+            let omega = col(|p| p.omega);
+            Some(scuffing::FlashExtremes {
+                source: i.name.clone(),
+                grid: se.grid,
+                branch: se.branch,
+                load_factor: scuffing::extreme(&omega, &col(|p| p.load_factor), true)?,
+                flash_k: scuffing::extreme(&omega, &col(|p| p.flash_k), true)?,
+                safety: scuffing::extreme(&omega, &col(|p| p.safety), false)?,
+            })
+        })
+        .collect()
 }
 
 fn summary(i: &Input) -> SourceSummary {

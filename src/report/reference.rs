@@ -74,6 +74,9 @@ fn logistic_point(r: f64, x0: f64) -> Point {
         backside: 0.0,
         check: None,
         verification: crate::dynamics::Verification::Unchecked,
+        safety: f64::NAN,
+        flash_k: f64::NAN,
+        load_factor: f64::NAN,
         state,
     }
 }
@@ -251,6 +254,9 @@ impl Probe for Duffing {
             backside: 0.0,
             check: None,
             verification: crate::dynamics::Verification::Unchecked,
+            safety: f64::NAN,
+            flash_k: f64::NAN,
+            load_factor: f64::NAN,
             state,
         }
     }
@@ -332,6 +338,9 @@ pub fn synthetic_crisis() -> Series {
                 backside: 0.0,
                 check: None,
                 verification: crate::dynamics::Verification::Unchecked,
+                safety: f64::NAN,
+                flash_k: f64::NAN,
+                load_factor: f64::NAN,
                 state: [0.0; 10],
             }
         })

@@ -73,6 +73,12 @@ pub struct Point {
     pub check: Option<(OrbitClass, u32)>,
     /// How the class was checked (verified by shooting, near-critical, …).
     pub verification: Verification,
+    /// Scuffing safety factor under the dynamic load (NaN unless recorded).
+    pub safety: f64,
+    /// Peak flash temperature rise under the dynamic load, K (NaN unless recorded).
+    pub flash_k: f64,
+    /// Peak dynamic load factor (NaN unless recorded).
+    pub load_factor: f64,
     /// State to continue from (the final state at the section).
     pub state: [f64; 10],
 }
@@ -164,6 +170,9 @@ fn point_at(rec: &Records, at: usize, omega: f64) -> Option<Point> {
             .get(at)
             .and_then(|&c| Verification::from_code(c))
             .unwrap_or(Verification::Unchecked),
+        safety: rec.scuffing_safety.get(at).copied().unwrap_or(f64::NAN),
+        flash_k: rec.flash_peak_k.get(at).copied().unwrap_or(f64::NAN),
+        load_factor: rec.load_factor_peak.get(at).copied().unwrap_or(f64::NAN),
         state,
     })
 }
@@ -238,6 +247,9 @@ mod tests {
             floquet: floquet.iter().flatten().copied().collect(),
             floquet_coupled: vec![1, 1, 1, 1, 0, 0, 0, 0, 0, 0],
             verification: vec![1],
+            scuffing_safety: vec![],
+            flash_peak_k: vec![],
+            load_factor_peak: vec![],
             floquet_len: 10,
             poincare: vec![1.1, 0.0],
             poincare_len: 1,

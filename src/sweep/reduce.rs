@@ -152,6 +152,12 @@ fn header(plan: &Plan) -> ResultsHeader {
             .map(|p| serde_json::to_string(&p.sweep).expect("a sweep serialises"))
             .collect(),
         units_total: plan.units.len(),
+        flash: plan.grid.iter().any(|p| p.sweep.dynamics.record.flash),
+        teeth_pinion: plan
+            .grid
+            .iter()
+            .map(|p| p.sweep.gear.teeth_pinion)
+            .collect(),
         poincare_width: plan
             .grid
             .iter()

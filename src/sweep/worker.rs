@@ -5,8 +5,9 @@
 use super::plan::Plan;
 use crate::config::SweepFile;
 use crate::continuation::orbit_at;
-use crate::dynamics::{initial_state, Model, Orbit, OrbitSettings};
+use crate::dynamics::{initial_state, mesh_force_samples, Model, Orbit, OrbitSettings};
 use crate::io::chunk::{ChunkData, RunFacts};
+use crate::mesh::flash::{FlashModel, FlashRecord};
 use crate::mesh::speed::OmegaCoefficients;
 use crate::mesh::{Coefficients, CoefficientsError};
 use crate::sweep::dir::ResultsDir;
@@ -26,6 +27,8 @@ pub struct GridModel<'a> {
     fixed: Model,
     table: OmegaCoefficients,
     settings: OrbitSettings,
+    /// The flash temperature under the dynamic load (`dynamics.record.flash`).
+    flash: Option<FlashModel>,
 }
 
 impl<'a> GridModel<'a> {
@@ -34,7 +37,13 @@ impl<'a> GridModel<'a> {
         let table = OmegaCoefficients::new(sweep, Some(cache_dir))?;
         // every Ω of the sweep lies in the table's range: orbit() cannot leave it
         let coefficients = table.stored((sweep.sweep.omega_min, sweep.sweep.omega_max))?;
+        let flash = if sweep.dynamics.record.flash {
+            Some(crate::mesh::cache::flash_cached(Some(cache_dir), sweep)?.0)
+        } else {
+            None
+        };
         Ok(GridModel {
+            flash,
             sweep,
             fixed: Model::new(&coefficients, &sweep.dynamics),
             coefficients,
@@ -64,6 +73,33 @@ impl<'a> GridModel<'a> {
         crate::continuation::next_orbit(&model, &self.settings, omega, start, previous).0
     }
 
+    /// The flash record of `o` (MODEL.md §13): its mesh force over one orbit (n periods of a
+    /// P-n from its final state, which is on the orbit) or over `recorded_periods` (any other
+    /// class, continuing from the end of its record), read through the flash model.
+    fn flash_of(&self, fm: &FlashModel, o: &Orbit) -> FlashRecord {
+        if o.class == crate::dynamics::OrbitClass::Failed {
+            return FlashRecord::missing();
+        }
+        let periods = if o.class == crate::dynamics::OrbitClass::Periodic {
+            o.period.max(1)
+        } else {
+            self.settings.record.recorded_periods
+        };
+        let model = self.model_at(o.omega);
+        match mesh_force_samples(&model, &self.settings, o.omega, &o.final_state, periods) {
+            Ok(t) => fm.record(o.omega, self.sweep.dynamics.f_a, &t.tau, &t.force),
+            Err(_) => FlashRecord::missing(),
+        }
+    }
+
+    /// The flash records of `orbits`, when `dynamics.record.flash` (else empty), in parallel.
+    fn flash_all(&self, orbits: &[Orbit]) -> Vec<FlashRecord> {
+        match &self.flash {
+            Some(fm) => orbits.par_iter().map(|o| self.flash_of(fm, o)).collect(),
+            None => Vec::new(),
+        }
+    }
+
     /// One Ω from `start`, its periodic label verified ([`orbit_at`]).
     fn orbit(&self, omega: f64, start: &[f64; 10]) -> Orbit {
         orbit_at(&self.model_at(omega), &self.settings, omega, start)
@@ -82,10 +118,12 @@ pub fn run_unit(
     let u = &plan.units[unit];
     let continuation = plan.branches[u.branch].is_continuation();
     let orbits = run_segment(model, &u.omega_index, continuation, on_point);
+    let flash = model.flash_all(&orbits);
     ChunkData {
         meta: ResultsDir::expected_meta(plan, unit),
         coefficients: model.coefficients.clone(),
         orbits,
+        flash,
         facts: RunFacts {
             wall_seconds: start.elapsed().as_secs_f64(),
             threads: rayon::current_num_threads(),

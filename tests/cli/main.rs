@@ -13,6 +13,7 @@ mod cli_mesh;
 mod cli_tehl;
 mod config_keys;
 mod continuation_cli;
+mod flash;
 mod fuzz_sweep_files;
 mod golden_classes;
 mod golden_results;

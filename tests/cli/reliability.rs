@@ -374,6 +374,7 @@ fn chunks_of_one_grid_point_with_other_coefficients_are_refused() {
         meta: ResultsDir::expected_meta(&plan, 2),
         coefficients,
         orbits,
+        flash: Vec::new(),
         facts: RunFacts {
             wall_seconds: 0.0,
             threads: 1,
