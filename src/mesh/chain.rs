@@ -16,9 +16,10 @@
 //!
 //! The table is checked against direct solves off its nodes (`chain.table_tolerance`). A
 //! thermal table that fails the check, or one of whose solves fails, is solved again on a
-//! finer film (2L − 1 layers, up to `chain.max_film_layers`): the check, not a speed rule,
-//! decides the film (measured for the seed pair, `scripts/chain-over-omega.sh`: 11 layers
-//! pass at 1452 and 2904 r/min; 4357–8713 r/min need 21–41; more nodes per side follow).
+//! finer film (the next of [`crate::tehl::film_ladder`], 2L − 1 layers, up to
+//! `chain.max_film_layers`): the check, not a speed rule, decides the film (measured for the
+//! seed pair, `scripts/chain-over-omega.sh`: 11 layers pass at 1452 and 2904 r/min;
+//! 4357–8713 r/min need 21–41; more nodes per side follow).
 
 use super::critical::{critical_points, CriticalError, CriticalPoint};
 use super::friction::{xu_kahraman, FrictionInputs};
@@ -27,7 +28,7 @@ use crate::config::{FrictionModel, SweepFile, Variant};
 use crate::fourier::{self, FourierError, FourierFit};
 use crate::gear::{kinematics, ContactLine, GearPair, GeometryError, MeshCycle};
 use crate::quadrature::gauss_legendre;
-use crate::tehl::{LineSolver, Lubricant};
+use crate::tehl::{finer_film, on_film, LineSolver, Lubricant};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::time::Instant;
@@ -485,11 +486,9 @@ fn checked_table(
         };
         let used = solver.layers().max(tehl.film_layers);
         let tolerance = matches!(e, ChainError::TableTolerance { .. });
-        if model.thermal && used < c.max_film_layers && refinable(&e) {
-            let layers = (2 * used - 1).min(c.max_film_layers);
-            let fallback = (2 * layers - 1).min(c.max_film_layers);
-            tehl.film_layers = layers;
-            tehl.fallback_film_layers = if fallback > layers { fallback } else { 0 };
+        let finer = finer_film(used, c.max_film_layers).filter(|_| model.thermal && refinable(&e));
+        if let Some(layers) = finer {
+            tehl = on_film(&tehl, layers, c.max_film_layers);
         } else if tolerance && per_side < c.max_table_nodes_per_side {
             per_side = (2 * per_side - 1).min(c.max_table_nodes_per_side);
         } else {

@@ -34,6 +34,7 @@ use super::anderson::Anderson;
 use super::closed_form::{groups, hertz, moes_h_c};
 use super::contact::LineContact;
 use super::deformation;
+use super::ladder;
 use super::lubricant::Lubricant;
 use super::rheology::{Column, Law};
 use super::thermal::{HeatBudget, SweepInput, Thermal};
@@ -281,13 +282,11 @@ impl LineSolver {
         let n = settings.grid_nodes.clamp(33, 2049);
         let nz = settings.film_layers.clamp(3, 101);
         let fine = (settings.fallback_film_layers > nz).then(|| {
-            let fb = settings.fallback_film_layers;
-            let next = (2 * fb - 1).min(settings.max_fallback_film_layers);
-            Box::new(LineSolver::new(&TehlConfig {
-                film_layers: fb,
-                fallback_film_layers: if next > fb { next } else { 0 },
-                ..settings.clone()
-            }))
+            let (fb, max) = (
+                settings.fallback_film_layers,
+                settings.max_fallback_film_layers,
+            );
+            Box::new(LineSolver::new(&ladder::on_film(settings, fb, max)))
         });
         let coarse =
             (settings.fallback_grid_nodes >= 33 && settings.fallback_grid_nodes < n).then(|| {

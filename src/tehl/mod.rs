@@ -18,6 +18,7 @@
 //! | `line.rs` | [`LineSolver`]: the Newton iteration on the pressures; [`FilmSolution`] | §5, §7 |
 //! | `coupling.rs` | the outer temperature iteration: Anderson, damping restarts, divergence vs runaway | §5 |
 //! | `continuation.rs` | fallbacks of a failed solve: a finer film, continuation in speed | §5 |
+//! | `ladder.rs` | [`film_ladder`]: the finer films a failed thermal film moves to (11 → 21 → 41), for the solver and the chain | §5 |
 //! | `anderson.rs` | Anderson acceleration of the outer temperature iteration | — |
 //! | `map.rs` | [`map::run_map`]: the solver over the (u_e, SR) plane (`gearsweep tehl map`) | §5 |
 //! | `contact.rs` | [`LineContact`]: the operating point a solve takes | §3, §5 |
@@ -70,6 +71,7 @@ mod coupling;
 mod dcfft;
 mod deformation;
 mod dense;
+mod ladder;
 mod line;
 pub mod lubricant;
 pub mod map;
@@ -84,6 +86,7 @@ mod station;
 pub mod thermal;
 
 pub use contact::{LineContact, PointContact};
+pub use ladder::{film_ladder, finer_film, on_film};
 pub use line::{FilmProfiles, FilmSolution, LineSolver};
 pub use lubricant::Lubricant;
 pub use multigrid::CycleRecord;
