@@ -23,7 +23,7 @@ pub fn draw(pr: &FilmProfiles, rep: &LineReport, path: &Path) -> Result<(), Plot
         );
         let root = root.titled(&title, (FONT, 26)).map_err(draw_err(path))?;
         let panels = root.split_evenly((2, 2));
-        let a = rep.a_hertz_um * 1e-6;
+        let a = rep.summary.a_hertz_um * 1e-6;
         let view = view_range(pr, a);
         line_panel(
             &panels[0],
@@ -72,13 +72,13 @@ fn pressure(pr: &FilmProfiles, rep: &LineReport, a: f64, v: (usize, usize)) -> V
     let hertz: Vec<(f64, f64)> = (v.0..v.1)
         .map(|i| {
             let x = pr.x_m[i] / a;
-            (x, rep.p_hertz_gpa * (1.0 - x * x).max(0.0).sqrt())
+            (x, rep.summary.p_hertz_gpa * (1.0 - x * x).max(0.0).sqrt())
         })
         .collect();
     vec![
         Series::solid("p(x)", p, colour(0)),
         Series::dashed(
-            format!("Hertz, p_H = {:.3} GPa", rep.p_hertz_gpa),
+            format!("Hertz, p_H = {:.3} GPa", rep.summary.p_hertz_gpa),
             hertz,
             colour(6),
         ),
@@ -120,13 +120,13 @@ fn film_panel<DB: DrawingBackend>(
     path: &Path,
 ) -> Result<(), PlotError> {
     let err = draw_err(path);
-    let top = H_VIEW * rep.h_c_um;
+    let top = H_VIEW * rep.summary.h_c_um;
     let (x0, x1) = (pr.x_m[v.0] / a, pr.x_m[v.1 - 1] / a);
     let mut chart = ChartBuilder::on(area)
         .caption(
             format!(
                 "Film thickness: h_c = {:.3} μm, h_min = {:.3} μm",
-                rep.h_c_um, rep.h_min_um
+                rep.summary.h_c_um, rep.summary.h_min_um
             ),
             (FONT, super::TITLE_SIZE),
         )

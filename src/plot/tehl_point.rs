@@ -59,7 +59,7 @@ pub fn draw(pr: &PointProfiles, rep: &PointReport, path: &Path) -> Result<(), Pl
         );
         let root = root.titled(&title, (FONT, 26)).map_err(draw_err(path))?;
         let panels = root.split_evenly((2, 3));
-        let (ax, ay) = (rep.a_hertz_um * 1e-6, rep.a_y_um * 1e-6);
+        let (ax, ay) = (rep.summary.a_hertz_um * 1e-6, rep.a_y_um * 1e-6);
         let cols = window(&pr.x_m, X_VIEW_MIN * ax, f64::INFINITY);
         let rows = window(&pr.y_m, -Y_VIEW * ay, Y_VIEW * ay);
         let xs: Vec<f64> = pr.x_m.iter().map(|x| x * 1e3).collect();
@@ -72,19 +72,19 @@ pub fn draw(pr: &PointProfiles, rep: &PointReport, path: &Path) -> Result<(), Pl
             rows,
         };
         let p = field(pr.p_pa.iter().map(|p| p * 1e-9).collect());
-        let hmax = H_VIEW * rep.h_c_um;
+        let hmax = H_VIEW * rep.summary.h_c_um;
         let h = field(pr.h_m.iter().map(|h| (h * 1e6).min(hmax)).collect());
         let t0 = pr.t_surface_k.iter().fold(f64::INFINITY, |m, &t| m.min(t));
         let t = field(pr.t_surface_k.iter().map(|t| t - t0).collect());
         map_panel(&panels[0], &p, "Pressure p (GPa)", "p / GPa", path)?;
         let film_title = format!(
             "Film h (um, shown up to {H_VIEW} h_c): h_min {:.3} um ({})",
-            rep.h_min_um, rep.h_min_location.region
+            rep.summary.h_min_um, rep.h_min_location.region
         );
         map_panel(&panels[1], &h, &film_title, "h / um", path)?;
         let t_title = format!(
             "Flash temperature rise (surfaces), max {:.2} K",
-            rep.dt_flash_k
+            rep.summary.dt_flash_k
         );
         map_panel(&panels[2], &t, &t_title, "dT / K", path)?;
         line_panel(
@@ -227,12 +227,12 @@ fn centre_lines(
     pressure: bool,
 ) -> Vec<Series> {
     let (nx, ny) = (pr.x_m.len(), pr.y_m.len());
-    let (ax, ay) = (rep.a_hertz_um * 1e-6, rep.a_y_um * 1e-6);
+    let (ax, ay) = (rep.summary.a_hertz_um * 1e-6, rep.a_y_um * 1e-6);
     let jc = ny / 2;
     let ic = (0..nx)
         .min_by(|&a, &b| pr.x_m[a].abs().total_cmp(&pr.x_m[b].abs()))
         .unwrap_or(0);
-    let top = H_VIEW * rep.h_c_um;
+    let top = H_VIEW * rep.summary.h_c_um;
     let clip = |val: f64| if pressure { val } else { val.min(top) };
     let along_x: Vec<(f64, f64)> = (0..nx)
         .filter(|&i| pr.x_m[i] / ax >= X_VIEW_MIN)
@@ -250,11 +250,11 @@ fn centre_lines(
         let hertz: Vec<(f64, f64)> = (0..=100)
             .map(|k| {
                 let s = -1.2 + 2.4 * k as f64 / 100.0;
-                (s, rep.p_hertz_gpa * (1.0 - s * s).max(0.0).sqrt())
+                (s, rep.summary.p_hertz_gpa * (1.0 - s * s).max(0.0).sqrt())
             })
             .collect();
         out.push(Series::dashed(
-            format!("Hertz, p_H = {:.3} GPa", rep.p_hertz_gpa),
+            format!("Hertz, p_H = {:.3} GPa", rep.summary.p_hertz_gpa),
             hertz,
             colour(6),
         ));
@@ -265,7 +265,7 @@ fn centre_lines(
 /// Surface and film temperatures along the centre line.
 fn temperature_line(pr: &PointProfiles, rep: &PointReport) -> Vec<Series> {
     let (nx, ny) = (pr.x_m.len(), pr.y_m.len());
-    let ax = rep.a_hertz_um * 1e-6;
+    let ax = rep.summary.a_hertz_um * 1e-6;
     let jc = ny / 2;
     let along = |v: &[f64]| -> Vec<(f64, f64)> {
         (0..nx)

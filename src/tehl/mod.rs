@@ -24,7 +24,7 @@
 //! | `contact.rs` | [`LineContact`]: the operating point a solve takes | §3, §5 |
 //! | `closed_form.rs` | Hertz, the dimensionless groups, Moes' h_c: the closed forms the solver starts from | §5 |
 //! | `reference.rs` | the test oracles: Martin, Pan–Hamrock, Moes, Blok, thermal reduction factors; validation cases | §5, §6 |
-//! | `report.rs` | [`LineReport`]: a solve in engineering units next to the reference formulas | §5 |
+//! | `report.rs` | [`LineReport`]: a solve in engineering units next to the reference formulas; [`ReportSummary`], the keys it shares with [`PointReport`] | §5, §6 |
 //! | `contact.rs` | [`PointContact`]: a point (elliptical) contact's load, R_x, R_y, speeds | §6 |
 //! | `dcfft.rs` | Boussinesq deformation by DC-FFT (zero-padded FFT convolution) | §6 |
 //! | `multigrid.rs` | FAS/FMG multigrid for the 2-D Reynolds equation: line Gauss–Seidel and Jacobi distributive relaxation | §6 |
@@ -92,7 +92,7 @@ pub use lubricant::Lubricant;
 pub use multigrid::CycleRecord;
 pub use point::{PointError, PointProfiles, PointSolution, PointSolver};
 pub use point_report::{FilmMinimum, GridUsed, PointReport};
-pub use report::LineReport;
+pub use report::{LineReport, ReportSummary};
 pub use thermal::HeatBudget;
 
 /// Why a line-contact solve failed. Never a panic: every failure is one of these, with the

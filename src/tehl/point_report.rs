@@ -1,13 +1,14 @@
 //! The report of one point-contact solve (`gearsweep tehl point --json`, MODEL.md §6): the
-//! line report's stable keys with the same meaning, plus where the minimum film is, the grid
-//! and the multigrid's convergence history, next to the isothermal formulas of Hamrock–
-//! Dowson and Nijenbanning.
+//! line report's stable keys with the same meaning (the [`ReportSummary`] of `report.rs`),
+//! plus where the minimum film is, the grid and the multigrid's convergence history, next to
+//! the isothermal formulas of Hamrock–Dowson and Nijenbanning.
 
 use super::closed_form::point_groups;
 use super::lubricant::Lubricant;
 use super::multigrid::CycleRecord;
 use super::point::PointSolution;
 use super::reference::{hamrock_dowson, nijenbanning};
+use super::report::ReportSummary;
 use serde::Serialize;
 use std::fmt;
 
@@ -50,35 +51,15 @@ pub struct GridUsed {
     pub y_over_a_x: [f64; 2],
 }
 
-/// One point-contact solve in the units of its key names. The first twelve keys are those
-/// of `gearsweep tehl line --json` (`a_hertz_um` is the semi-axis along the rolling
-/// direction; `k_oil_secant_n_per_m2` the centre line's ∫p/h dx; `iterations` the cycles).
+/// One point-contact solve in the units of its key names. The first twelve keys
+/// ([`ReportSummary`]) are those of `gearsweep tehl line --json` (`a_hertz_um` is the
+/// semi-axis along the rolling direction; `k_oil_secant_n_per_m2` the centre line's
+/// ∫p/h dx; `iterations` the cycles).
 #[derive(Debug, Clone, Serialize)]
 pub struct PointReport {
-    /// Maximum film pressure, GPa.
-    pub p_max_gpa: f64,
-    /// Dry Hertz maximum pressure, GPa.
-    pub p_hertz_gpa: f64,
-    /// Hertz semi-axis along x, μm.
-    pub a_hertz_um: f64,
-    /// Central film thickness, μm.
-    pub h_c_um: f64,
-    /// Minimum film thickness, μm.
-    pub h_min_um: f64,
-    /// Flash temperature rise, K.
-    pub dt_flash_k: f64,
-    /// Highest film temperature rise, K.
-    pub dt_film_k: f64,
-    /// Traction coefficient.
-    pub traction: f64,
-    /// Secant oil-film stiffness per unit length on the centre line ∫p/h dx, N/m².
-    pub k_oil_secant_n_per_m2: f64,
-    /// Whether the solve converged.
-    pub converged: bool,
-    /// Cycles on the finest grid after the full-multigrid start.
-    pub iterations: usize,
-    /// Wall time, ms.
-    pub wall_ms: f64,
+    /// The keys a line and a point report share.
+    #[serde(flatten)]
+    pub summary: ReportSummary,
     /// Where the minimum film is.
     pub h_min_location: FilmMinimum,
     /// The grid used.
@@ -154,18 +135,20 @@ impl PointReport {
         let [x, y] = f.h_min_at_m;
         let dom = f.domain_semi_axes;
         PointReport {
-            p_max_gpa: f.p_max_pa * 1e-9,
-            p_hertz_gpa: f.p_hertz_pa * 1e-9,
-            a_hertz_um: f.a_x_m * 1e6,
-            h_c_um: f.h_c_m * 1e6,
-            h_min_um: f.h_min_m * 1e6,
-            dt_flash_k: f.dt_flash_k,
-            dt_film_k: f.dt_film_k,
-            traction: f.traction,
-            k_oil_secant_n_per_m2: f.k_oil_centre_n_per_m2,
-            converged: f.converged,
-            iterations: f.cycles,
-            wall_ms,
+            summary: ReportSummary {
+                p_max_gpa: f.p_max_pa * 1e-9,
+                p_hertz_gpa: f.p_hertz_pa * 1e-9,
+                a_hertz_um: f.a_x_m * 1e6,
+                h_c_um: f.h_c_m * 1e6,
+                h_min_um: f.h_min_m * 1e6,
+                dt_flash_k: f.dt_flash_k,
+                dt_film_k: f.dt_film_k,
+                traction: f.traction,
+                k_oil_secant_n_per_m2: f.k_oil_centre_n_per_m2,
+                converged: f.converged,
+                iterations: f.cycles,
+                wall_ms,
+            },
             h_min_location: FilmMinimum {
                 x_um: x * 1e6,
                 y_um: y * 1e6,
@@ -232,13 +215,13 @@ impl fmt::Display for PointReport {
         writeln!(
             f,
             "  pressure      p_max {:.4} GPa   p(0) {:.4} GPa   Hertz p_H {:.4} GPa, a_x = {:.1} um, a_y = {:.1} um (k = {:.3})",
-            self.p_max_gpa, self.p_center_gpa, self.p_hertz_gpa, self.a_hertz_um, self.a_y_um, self.ellipticity
+            self.summary.p_max_gpa, self.p_center_gpa, self.summary.p_hertz_gpa, self.summary.a_hertz_um, self.a_y_um, self.ellipticity
         )?;
         let m = &self.h_min_location;
         writeln!(
             f,
             "  film          h_c {:.4} um   h_min {:.4} um at x = {:.1} um, y = {:.1} um ({}; centre line {:.4} um)",
-            self.h_c_um, self.h_min_um, m.x_um, m.y_um, m.region, self.h_min_centre_line_um
+            self.summary.h_c_um, self.summary.h_min_um, m.x_um, m.y_um, m.region, self.h_min_centre_line_um
         )?;
         writeln!(
             f,
@@ -248,13 +231,16 @@ impl fmt::Display for PointReport {
         writeln!(
             f,
             "  temperature   flash {:.2} K (surfaces {:.2} / {:.2} K)   film {:.2} K",
-            self.dt_flash_k, self.dt_surface_k[0], self.dt_surface_k[1], self.dt_film_k
+            self.summary.dt_flash_k,
+            self.dt_surface_k[0],
+            self.dt_surface_k[1],
+            self.summary.dt_film_k
         )?;
-        writeln!(f, "  traction      {:.5}", self.traction)?;
+        writeln!(f, "  traction      {:.5}", self.summary.traction)?;
         writeln!(
             f,
             "  oil film      k_secant {:.4e} N/m (centre line {:.4e} N/m^2)",
-            self.k_oil_secant_n_per_m, self.k_oil_secant_n_per_m2
+            self.k_oil_secant_n_per_m, self.summary.k_oil_secant_n_per_m2
         )?;
         if self.thermal {
             writeln!(
@@ -267,7 +253,7 @@ impl fmt::Display for PointReport {
         writeln!(
             f,
             "  solver        converged in {} cycles ({:.0} work units), {} temperature updates, {:.0} ms; residual {:.2e}, load {:.2e}, temperature {:.2e} K; grid {} x {} x {} ({} levels) over x/a_x in [{:.2}, {:.2}], y/a_x in [{:.2}, {:.2}]",
-            self.iterations, self.work_units, self.thermal_updates, self.wall_ms, self.residual, self.residual_load,
+            self.summary.iterations, self.work_units, self.thermal_updates, self.summary.wall_ms, self.residual, self.residual_load,
             self.residual_t_k, g.nx, g.ny, g.nz, g.levels, g.x_over_a_x[0], g.x_over_a_x[1], g.y_over_a_x[0], g.y_over_a_x[1]
         )?;
         writeln!(

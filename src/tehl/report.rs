@@ -11,15 +11,18 @@ use crate::config::SolidsConfig;
 use serde::Serialize;
 use std::fmt;
 
-/// One solve, in the units of the key names. The first twelve keys are the stable interface
-/// of `gearsweep tehl line --json`.
+/// The keys every film report starts with, in this order: the stable interface of
+/// `gearsweep tehl line --json` and `gearsweep tehl point --json`, declared once and
+/// flattened into [`LineReport`] and [`PointReport`](super::PointReport) (for a point
+/// contact `a_hertz_um` is the semi-axis along the rolling direction,
+/// `k_oil_secant_n_per_m2` the centre line's ∫p/h dx and `iterations` the V-cycles).
 #[derive(Debug, Clone, Serialize)]
-pub struct LineReport {
+pub struct ReportSummary {
     /// Maximum film pressure, GPa.
     pub p_max_gpa: f64,
-    /// Hertz pressure, GPa.
+    /// Hertz (dry contact) maximum pressure, GPa.
     pub p_hertz_gpa: f64,
-    /// Hertz half width, μm.
+    /// Hertz half width along the rolling direction, μm.
     pub a_hertz_um: f64,
     /// Central film thickness, μm.
     pub h_c_um: f64,
@@ -35,10 +38,20 @@ pub struct LineReport {
     pub k_oil_secant_n_per_m2: f64,
     /// Whether the solve converged.
     pub converged: bool,
-    /// Newton iterations.
+    /// Newton iterations (line) or V-cycles on the finest grid after the full-multigrid
+    /// start (point).
     pub iterations: usize,
     /// Wall time of the solve, ms.
     pub wall_ms: f64,
+}
+
+/// One solve, in the units of the key names. The first twelve keys ([`ReportSummary`]) are
+/// the stable interface of `gearsweep tehl line --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct LineReport {
+    /// The keys a line and a point report share.
+    #[serde(flatten)]
+    pub summary: ReportSummary,
     /// Tangent oil-film stiffness −∂w′/∂h_c per unit length, N/m² (when asked for).
     pub k_oil_tangent_n_per_m2: Option<f64>,
     /// Thermal solve (false: isothermal).
@@ -98,18 +111,20 @@ impl LineReport {
         let (ph_min, ph_c) = pan_hamrock(&gr, c.radius_m);
         let blok = blok_flash(f.traction, &c, f.a_hertz_m, solids).value;
         LineReport {
-            p_max_gpa: f.p_max_pa * 1e-9,
-            p_hertz_gpa: f.p_hertz_pa * 1e-9,
-            a_hertz_um: f.a_hertz_m * 1e6,
-            h_c_um: f.h_c_m * 1e6,
-            h_min_um: f.h_min_m * 1e6,
-            dt_flash_k: f.dt_flash_k,
-            dt_film_k: f.dt_film_k,
-            traction: f.traction,
-            k_oil_secant_n_per_m2: f.k_oil_secant_n_per_m2,
-            converged: f.converged,
-            iterations: f.iterations,
-            wall_ms,
+            summary: ReportSummary {
+                p_max_gpa: f.p_max_pa * 1e-9,
+                p_hertz_gpa: f.p_hertz_pa * 1e-9,
+                a_hertz_um: f.a_hertz_m * 1e6,
+                h_c_um: f.h_c_m * 1e6,
+                h_min_um: f.h_min_m * 1e6,
+                dt_flash_k: f.dt_flash_k,
+                dt_film_k: f.dt_film_k,
+                traction: f.traction,
+                k_oil_secant_n_per_m2: f.k_oil_secant_n_per_m2,
+                converged: f.converged,
+                iterations: f.iterations,
+                wall_ms,
+            },
             k_oil_tangent_n_per_m2: tangent,
             thermal: f.thermal,
             rheology: format!("{:?}", f.rheology).to_lowercase(),
@@ -150,17 +165,20 @@ impl fmt::Display for LineReport {
         writeln!(
             f,
             "  pressure      p_max {:.4} GPa   p(0) {:.4} GPa   Hertz p_H {:.4} GPa, a = {:.1} um",
-            self.p_max_gpa, self.p_center_gpa, self.p_hertz_gpa, self.a_hertz_um
+            self.summary.p_max_gpa,
+            self.p_center_gpa,
+            self.summary.p_hertz_gpa,
+            self.summary.a_hertz_um
         )?;
         writeln!(f, "  film          h_c {:.4} um   h_min {:.4} um at x = {:.1} um   (Pan-Hamrock isothermal: h_c {:.4}, h_min {:.4} um)",
-            self.h_c_um, self.h_min_um, self.x_h_min_um, self.pan_hamrock_h_c_um, self.pan_hamrock_h_min_um)?;
+            self.summary.h_c_um, self.summary.h_min_um, self.x_h_min_um, self.pan_hamrock_h_c_um, self.pan_hamrock_h_min_um)?;
         writeln!(f, "  temperature   flash {:.2} K (surfaces {:.2} / {:.2} K)   film {:.2} K   (Blok with this traction: {:.2} K)",
-            self.dt_flash_k, self.dt_surface_k[0], self.dt_surface_k[1], self.dt_film_k, self.blok_dt_k)?;
-        writeln!(f, "  traction      {:.5}", self.traction)?;
+            self.summary.dt_flash_k, self.dt_surface_k[0], self.dt_surface_k[1], self.summary.dt_film_k, self.blok_dt_k)?;
+        writeln!(f, "  traction      {:.5}", self.summary.traction)?;
         write!(
             f,
             "  oil film      k_secant {:.4e} N/m^2",
-            self.k_oil_secant_n_per_m2
+            self.summary.k_oil_secant_n_per_m2
         )?;
         match self.k_oil_tangent_n_per_m2 {
             Some(k) => writeln!(f, "   k_tangent {k:.4e} N/m^2")?,
@@ -172,7 +190,7 @@ impl fmt::Display for LineReport {
             self.heat_generated_w_per_m, self.heat_to_solids_w_per_m
         )?;
         writeln!(f, "  solver        converged in {} Newton iterations, {} temperature sweeps, {:.1} ms; residuals: Reynolds {:.2e}, load {:.2e}, temperature {:.2e} K; grid {} x {} over x/a in [{:.2}, {:.2}]",
-            self.iterations, self.thermal_updates, self.wall_ms, self.residual_p, self.residual_load, self.residual_t_k,
+            self.summary.iterations, self.thermal_updates, self.summary.wall_ms, self.residual_p, self.residual_load, self.residual_t_k,
             self.nodes[0], self.nodes[1], self.domain_half_widths[0], self.domain_half_widths[1])
     }
 }
