@@ -354,7 +354,8 @@ impl LineSolver {
     /// returns the largest change from `temp_entry`, K.
     fn temperature_map(&mut self, lub: &Lubricant) -> f64 {
         self.node_fields(lub, true);
-        let inp = self.nodes.input(&self.sc, &self.cfg, self.thermal_first);
+        let contact = self.sc.sweep_contact();
+        let inp = (self.nodes).input(self.thermal_first, self.sc.dx_m(), &contact, &self.cfg);
         self.thermal.sweep(lub, &inp, &mut self.temp);
         let change = self
             .temp

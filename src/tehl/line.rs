@@ -37,9 +37,9 @@ use super::deformation;
 use super::ladder;
 use super::lubricant::Lubricant;
 use super::rheology::{Column, Law};
-use super::thermal::{HeatBudget, SweepInput, Thermal};
+use super::thermal::{HeatBudget, NodeState, SweepContact, SweepFields, Thermal};
 use super::TehlError;
-use crate::config::{OilStiffness, Rheology, SolidTemperature, TehlConfig};
+use crate::config::{OilStiffness, Rheology, TehlConfig};
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
@@ -146,52 +146,19 @@ pub(super) struct Scales {
     pub law: Law,
 }
 
-/// The fields of the current solution at the nodes, SI, as the energy sweep takes them.
-#[derive(Debug, Clone)]
-pub(super) struct NodeFields {
-    pub h_m: Vec<f64>,
-    pub p_pa: Vec<f64>,
-    pub g_pa: Vec<f64>,
-    pub q_node: Vec<f64>,
-    pub u_field: Vec<f64>,
-    pub rho_field: Vec<f64>,
-    /// Filled fraction of the gap (node mass flux while `node_fields` runs).
-    pub fill: Vec<f64>,
-}
-
-impl NodeFields {
-    fn new(n: usize, nz: usize) -> Self {
-        let z = |len: usize| vec![0.0; len];
-        NodeFields {
-            h_m: z(n),
-            p_pa: z(n),
-            g_pa: z(n),
-            q_node: z(n),
-            u_field: z(n * nz),
-            rho_field: z(n * nz),
-            fill: z(n),
-        }
+impl Scales {
+    /// Grid spacing in x, m.
+    pub fn dx_m(&self) -> f64 {
+        self.a * self.dx
     }
 
-    /// The sweep's view of these fields for the contact of scales `sc` with the settings
-    /// `cfg`, energy solved from node `first` on.
-    pub fn input(&self, sc: &Scales, cfg: &TehlConfig, first: usize) -> SweepInput<'_> {
-        SweepInput {
-            first,
-            ambient_surfaces: cfg.solid_temperature == SolidTemperature::Ambient,
-            dx_m: sc.a * sc.dx,
-            h_m: &self.h_m,
-            p_pa: &self.p_pa,
-            g_pa_per_m: &self.g_pa,
-            qp_kg_per_m_s: &self.q_node,
-            u: &self.u_field,
-            rho: &self.rho_field,
-            fill: &self.fill,
-            u1: sc.u1,
-            u2: sc.u2,
-            a_m: sc.a,
-            min_peclet: cfg.solid_min_peclet,
-            law: sc.law,
+    /// The surfaces and the shear law as the energy sweep takes them.
+    pub fn sweep_contact(&self) -> SweepContact {
+        SweepContact {
+            law: self.law,
+            u1: self.u1,
+            u2: self.u2,
+            a_m: self.a,
         }
     }
 }
@@ -247,8 +214,7 @@ pub struct LineSolver {
     pub(super) h0_best: f64,
     pub(super) thermal_first: usize,
     pub(super) p_entry: Vec<f64>,
-    pub(super) nodes: NodeFields,
-    pub(super) tau_mid: Vec<f64>,
+    pub(super) nodes: SweepFields,
     pub(super) thermal: Thermal,
     pub(super) sc: Scales,
     pub(super) load_residual: f64,
@@ -331,8 +297,7 @@ impl LineSolver {
             h0_best: 0.0,
             thermal_first: 1,
             p_entry: z(n),
-            nodes: NodeFields::new(n, nz),
-            tau_mid: z(n),
+            nodes: SweepFields::new(n, nz),
             thermal: Thermal::new(n, nz),
             sc: Scales {
                 a: 1.0,
@@ -691,58 +656,22 @@ impl LineSolver {
     /// times the real one.
     pub(super) fn node_fields(&mut self, lub: &Lubricant, thermal: bool) {
         let (sc, nz, n) = (self.sc, self.nz, self.n);
+        let contact = sc.sweep_contact();
         let gfac = sc.p_h / (sc.a * sc.dx);
         for i in 0..n {
             let (l, r) = (i.saturating_sub(1), (i + 1).min(n - 1));
             let (fl, fr) = (i.saturating_sub(1), i.min(n - 2));
-            let qp = 0.5 * sc.qs * (self.qp[fl] + self.qp[fr]);
-            let (p, h) = (sc.p_h * self.p[i], sc.hs * self.h[i]);
-            let g = gfac * (self.p[r] - self.p[l]) / (r - l) as f64;
-            self.nodes.h_m[i] = h;
-            self.nodes.p_pa[i] = p;
-            self.nodes.q_node[i] = qp;
-            if thermal {
-                self.col
-                    .set_properties(lub, p, &self.temp[i * nz..(i + 1) * nz]);
-            } else {
-                self.col.set_uniform(lub, p, lub.t0_k);
-            }
-            let g = self
-                .col
-                .solve_poiseuille_flux(sc.law, h, g, sc.u1, sc.u2, qp);
-            self.nodes.g_pa[i] = g;
-            self.col
-                .velocity(&mut self.nodes.u_field[i * nz..(i + 1) * nz]);
-            for k in 0..nz {
-                self.nodes.rho_field[i * nz + k] = self.col.density(k);
-            }
-            self.tau_mid[i] = self.col.tau1() + 0.5 * h * g;
-            self.nodes.fill[i] = self.col.flux();
-        }
-        self.cavitation_fill();
-    }
-
-    /// Filled fraction φ of the gap (`fill`, which holds the node mass fluxes on entry):
-    /// 1 up to the film exit — the first cavitated node (P = 0) downstream of the pressure
-    /// maximum — and Q_exit/Q beyond it, where the oil runs in streamers that carry the flux
-    /// of the last pressurised node (Reynolds' exit condition conserves no mass in the
-    /// widening gap; the energy equation must).
-    fn cavitation_fill(&mut self) {
-        let n = self.n;
-        let peak = (0..n).fold(0, |b, i| if self.p[i] > self.p[b] { i } else { b });
-        let exit = (peak + 1..n).find(|&i| self.p[i] <= 0.0).unwrap_or(n);
-        let q_exit = if exit > 0 {
-            self.nodes.fill[exit - 1]
-        } else {
-            0.0
-        };
-        for i in 0..n {
-            self.nodes.fill[i] = if i < exit || q_exit <= 0.0 {
-                1.0
-            } else {
-                (q_exit / self.nodes.fill[i]).clamp(0.0, 1.0)
+            let state = NodeState {
+                p_pa: sc.p_h * self.p[i],
+                h_m: sc.hs * self.h[i],
+                g0_pa_per_m: gfac * (self.p[r] - self.p[l]) / (r - l) as f64,
+                qp_kg_per_m_s: 0.5 * sc.qs * (self.qp[fl] + self.qp[fr]),
             };
+            let temps = thermal.then(|| &self.temp[i * nz..(i + 1) * nz]);
+            self.nodes
+                .set_node(i, &mut self.col, lub, &contact, state, temps);
         }
+        self.nodes.cavitation_fill(&self.p);
     }
 
     /// The summary of a converged solve; stores it for warm starts.
@@ -758,7 +687,8 @@ impl LineSolver {
         self.node_fields(lub, thermal);
         let (sc, n, nz) = (self.sc, self.n, self.nz);
         let heat = if thermal {
-            let inp = self.nodes.input(&self.sc, &self.cfg, self.thermal_first);
+            let contact = sc.sweep_contact();
+            let inp = (self.nodes).input(self.thermal_first, sc.dx_m(), &contact, &self.cfg);
             self.thermal.budget(lub, &inp, &self.temp)
         } else {
             HeatBudget::default()
@@ -769,7 +699,7 @@ impl LineSolver {
         let (mut stiff, mut traction, mut load) = (0.0, 0.0, 0.0);
         for i in 0..n {
             stiff += trap(i) * self.p[i] / self.h[i];
-            traction += trap(i) * self.tau_mid[i];
+            traction += trap(i) * self.nodes.tau_mid()[i];
             load += trap(i) * self.p[i];
         }
         let w = self.contact.load_n_per_m;
@@ -908,7 +838,7 @@ impl LineSolver {
             t_surface2_k: (0..s.n).map(|i| s.temp[i * nz + nz - 1]).collect(),
             zeta: (0..nz).map(|k| s.col.zeta(k)).collect(),
             t_field_k: s.temp.clone(),
-            tau_mid_pa: s.tau_mid.clone(),
+            tau_mid_pa: s.nodes.tau_mid().to_vec(),
         }
     }
 }

@@ -37,8 +37,8 @@ use super::contact::PointContact;
 use super::lubricant::Lubricant;
 use super::multigrid::{central_value, CycleRecord, Multigrid, Physics};
 use super::rheology::{Column, Law};
-use super::thermal::{HeatBudget, SweepInput, Thermal};
-use crate::config::{Rheology, SolidTemperature, TehlConfig};
+use super::thermal::{HeatBudget, NodeState, SweepContact, SweepFields, SweepInput, Thermal};
+use crate::config::{Rheology, TehlConfig};
 use serde::Serialize;
 
 /// Why a point-contact solve failed. Never a panic.
@@ -206,39 +206,6 @@ pub struct PointProfiles {
     pub t_film_k: Vec<f64>,
 }
 
-/// Row work space of the temperature map and the summary.
-#[derive(Debug, Clone)]
-struct RowFields {
-    h_m: Vec<f64>,
-    p_pa: Vec<f64>,
-    g: Vec<f64>,
-    qp: Vec<f64>,
-    qface: Vec<f64>,
-    u: Vec<f64>,
-    rho: Vec<f64>,
-    tau_mid: Vec<f64>,
-    /// Filled fraction of the gap for the energy sweep: 1 (the point solver's energy
-    /// equation takes the whole gap as filled, as before the line solver's streamers).
-    fill: Vec<f64>,
-}
-
-impl RowFields {
-    fn new(nx: usize, nz: usize) -> Self {
-        let z = |n: usize| vec![0.0; n];
-        RowFields {
-            h_m: z(nx),
-            p_pa: z(nx),
-            g: z(nx),
-            qp: z(nx),
-            qface: z(nx),
-            u: z(nx * nz),
-            rho: z(nx * nz),
-            tau_mid: z(nx),
-            fill: vec![1.0; nx],
-        }
-    }
-}
-
 /// The point-contact solver: settings, the multigrid levels and every work buffer.
 #[derive(Debug, Clone)]
 pub struct PointSolver {
@@ -248,7 +215,10 @@ pub struct PointSolver {
     thermal: Thermal,
     anderson: Anderson,
     col: Column,
-    rows: RowFields,
+    /// The flow of the row being swept (the energy equation takes the whole gap as filled).
+    rows: SweepFields,
+    /// Poiseuille flux through the faces of that row, kg/(m s).
+    qface: Vec<f64>,
     temp_entry: Vec<f64>,
     temp_map: Vec<f64>,
     ph: Physics,
@@ -276,7 +246,8 @@ impl PointSolver {
             thermal: Thermal::new(n, nz),
             anderson: Anderson::new(half, settings.anderson_depth),
             col: Column::new(nz),
-            rows: RowFields::new(n, nz),
+            rows: SweepFields::new(n, nz),
+            qface: vec![0.0; n],
             temp_entry: vec![0.0; half],
             temp_map: vec![0.0; half],
             station_residual_k: 0.0,
@@ -550,8 +521,8 @@ impl PointSolver {
         self.station_residual_k = 0.0;
         for j in ny / 2..ny {
             self.row_fields(lub, j, true);
-            let (lv, rows, ph) = (&mut self.mg.levels[top], &self.rows, &self.ph);
-            let inp = sweep_input(rows, ph, lv.hx, &self.cfg);
+            let lv = &mut self.mg.levels[top];
+            let inp = row_input(&self.rows, &self.ph, lv.hx, &self.cfg);
             let (nx, nz) = (lv.nx, self.nz);
             let t = &mut lv.temp[j * nx * nz..(j + 1) * nx * nz];
             let off = (j - ny / 2) * nx * nz;
@@ -572,40 +543,28 @@ impl PointSolver {
     /// mid-film shear stress.
     fn row_fields(&mut self, lub: &Lubricant, j: usize, thermal: bool) {
         let (ph, nz) = (self.ph, self.nz);
+        let contact = sweep_contact(&ph);
         let lv = self.mg.finest();
         let nx = lv.nx;
-        let r = &mut self.rows;
         let gfac = ph.p_h / (ph.a * lv.hx);
         for i in 0..nx - 1 {
             let c = j * nx + i;
             let e = 0.5 * (lv.ex[c] + lv.ex[c + 1]);
-            r.qface[i] = -e * (lv.p[c + 1] - lv.p[c]) * ph.qs / lv.hx;
+            self.qface[i] = -e * (lv.p[c + 1] - lv.p[c]) * ph.qs / lv.hx;
         }
         for i in 0..nx {
             let c = j * nx + i;
             let (fl, fr) = (i.saturating_sub(1), i.min(nx - 2));
-            let qp = 0.5 * (r.qface[fl] + r.qface[fr]);
-            let (p, h) = (ph.p_h * lv.p[c], ph.hs * lv.h[c].max(1e-3 * ph.h_ref));
             let (il, ir) = (i.saturating_sub(1), (i + 1).min(nx - 1));
-            let g0 = gfac * (lv.p[j * nx + ir] - lv.p[j * nx + il]) / (ir - il) as f64;
-            if thermal {
-                self.col
-                    .set_properties(lub, p, &lv.temp[c * nz..(c + 1) * nz]);
-            } else {
-                self.col.set_uniform(lub, p, lub.t0_k);
-            }
-            let g = self
-                .col
-                .solve_poiseuille_flux(ph.law, h, g0, ph.u1, ph.u2, qp);
-            r.h_m[i] = h;
-            r.p_pa[i] = p;
-            r.g[i] = g;
-            r.qp[i] = qp;
-            self.col.velocity(&mut r.u[i * nz..(i + 1) * nz]);
-            for k in 0..nz {
-                r.rho[i * nz + k] = self.col.density(k);
-            }
-            r.tau_mid[i] = self.col.tau1() + 0.5 * h * g;
+            let state = NodeState {
+                p_pa: ph.p_h * lv.p[c],
+                h_m: ph.hs * lv.h[c].max(1e-3 * ph.h_ref),
+                g0_pa_per_m: gfac * (lv.p[j * nx + ir] - lv.p[j * nx + il]) / (ir - il) as f64,
+                qp_kg_per_m_s: 0.5 * (self.qface[fl] + self.qface[fr]),
+            };
+            let temps = thermal.then(|| &lv.temp[c * nz..(c + 1) * nz]);
+            self.rows
+                .set_node(i, &mut self.col, lub, &contact, state, temps);
         }
     }
 
@@ -627,11 +586,11 @@ impl PointSolver {
             self.row_fields(lub, j, thermal);
             let lv = &self.mg.levels[top];
             for i in 0..nx {
-                traction += self.rows.tau_mid[i] * area;
+                traction += self.rows.tau_mid()[i] * area;
             }
             if thermal && j >= ny / 2 {
                 let w = if j == ny / 2 { 1.0 } else { 2.0 } * ph.a * hy;
-                let inp = sweep_input(&self.rows, &ph, hx, &self.cfg);
+                let inp = row_input(&self.rows, &ph, hx, &self.cfg);
                 let t = &lv.temp[j * nx * nz..(j + 1) * nx * nz];
                 // the dissipation of this row: one sweep on a copy would allocate; the
                 // budget of the converged field uses the last sweep's dissipation per row,
@@ -766,26 +725,21 @@ impl PointSolver {
     }
 }
 
-/// The line solver's sweep input for one row of the point contact: the energy equation from
-/// the second node on (oil enters at T0), the gap filled, the surfaces as `tehl.solid_temperature`.
-fn sweep_input<'a>(r: &'a RowFields, ph: &Physics, hx: f64, cfg: &TehlConfig) -> SweepInput<'a> {
-    SweepInput {
-        first: 1,
-        fill: &r.fill,
-        ambient_surfaces: cfg.solid_temperature == SolidTemperature::Ambient,
-        dx_m: ph.a * hx,
-        h_m: &r.h_m,
-        p_pa: &r.p_pa,
-        g_pa_per_m: &r.g,
-        qp_kg_per_m_s: &r.qp,
-        u: &r.u,
-        rho: &r.rho,
+/// The surfaces and the shear law of the contact as the energy sweep takes them.
+fn sweep_contact(ph: &Physics) -> SweepContact {
+    SweepContact {
         law: ph.law,
         u1: ph.u1,
         u2: ph.u2,
         a_m: ph.a,
-        min_peclet: cfg.solid_min_peclet,
     }
+}
+
+/// The line solver's sweep input for one row of the point contact: the energy equation from
+/// the second node on (oil enters at T0), the gap filled, the surfaces as
+/// `tehl.solid_temperature`.
+fn row_input<'a>(r: &'a SweepFields, ph: &Physics, hx: f64, cfg: &TehlConfig) -> SweepInput<'a> {
+    r.input(1, ph.a * hx, &sweep_contact(ph), cfg)
 }
 
 /// Reject contacts the solver cannot treat.
