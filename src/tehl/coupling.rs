@@ -1,13 +1,20 @@
-//! The outer temperature iteration of the line-contact solver (MODEL.md §5): temperatures
-//! and pressures coupled, as methods of [`LineSolver`].
+//! The outer temperature iteration of both contact models (MODEL.md §5, §6): temperatures
+//! and pressures coupled, one iteration for the line solver and the point solver.
 //!
 //! T ← AA(T, G(T)), G one sweep of the energy equation (`thermal.rs`) at the pressures
 //! converged for T, AA Anderson acceleration (`anderson.rs`); after each temperature update
-//! Newton steps bring the pressures back to convergence for the new temperatures (an update
-//! the pressures cannot follow is halved). Converged when the temperature change of G is below
-//! `tolerance_t_k` with the pressures converged. Two simpler couplings were measured to fail:
-//! alternating single Newton and temperature steps oscillates between a mid-film shear band
-//! and the pressure at high sliding, and plain iteration T ← G(T) grows an unstable mode there.
+//! the pressures are brought back to convergence for the new temperatures. Converged when the
+//! temperature change of G is below `tolerance_t_k` with the pressures converged. Two simpler
+//! couplings were measured to fail on the line contact: alternating single Newton and
+//! temperature steps oscillates between a mid-film shear band and the pressure at high
+//! sliding, and plain iteration T ← G(T) grows an unstable mode there.
+//!
+//! The contract: a solver implements [`CoupledFilm`] — its temperature field and the
+//! [`Coupling`] buffers it owns, the sweep G(T), the pressures re-converged after an update
+//! (the line solver by Newton, halving an update the pressures cannot follow,
+//! `line_coupling.rs`; the point solver by V-cycles, `point.rs`), the best field's pressures
+//! kept and restored, its summary and its errors — and [`iterate`] does the rest, with the
+//! limits of [`CouplingParams`].
 //!
 //! Damping: the iteration starts with β = `thermal_relaxation`; when it stalls (see below),
 //! or the pressures cannot follow a temperature update, it restarts from the best
@@ -17,16 +24,17 @@
 //! only circles (measured: w′ = 100 N/mm, R = 20 mm, u_e = 50 m/s stalls at β = 1 and 0.5,
 //! converges at 0.2).
 //!
-//! Set `TEHL_TRACE` in the environment to trace each update on stderr (largest change and
-//! where, hottest film, Newton iterations).
+//! Set `TEHL_TRACE` in the environment to trace each update of a line solve on stderr
+//! (largest change and where, hottest film, Newton iterations).
 //!
 //! Failures are told apart:
 //! - an accelerated iterate hotter than `max_temperature_k` whose plain map G(T) is not is an
 //!   overshoot of the acceleration: the plain step is taken and the history dropped;
 //! - G(T) itself hotter than the limit after its hottest temperature rose at every one of
-//!   the last [`RISING_UPDATES`] updates is a physical runaway ([`TehlError::ThermalRunaway`]:
-//!   the film heats faster than it can conduct and convect the heat away at any temperature
-//!   the viscosity law covers — a Newtonian film sheared at GPa pressure does this);
+//!   the last [`RISING_UPDATES`] updates is a physical runaway
+//!   ([`TehlError::ThermalRunaway`](super::TehlError::ThermalRunaway): the film heats faster
+//!   than it can conduct and convect the heat away at any temperature the viscosity law
+//!   covers — a Newtonian film sheared at GPa pressure does this);
 //! - a field that settles while a station of the energy equation is left at a residual above
 //!   `tolerance_t_k` is a divergence too ("a station without a root": near a fold of its
 //!   shear heating no step lowers that station's residual, it stays where it was, and the
@@ -37,14 +45,17 @@
 //!   than [`HEAT_BUDGET_TOLERANCE`];
 //! - anything else that does not settle — G(T) over the limit after a non-monotone history,
 //!   no new smallest temperature change for `thermal_stall_updates` updates (or the
-//!   smallest change not halved over that many updates), or more than
-//!   `max_thermal_updates` updates (`fallback_after_updates` for an attempt that has a
-//!   fallback after it, `continuation.rs`) — is a divergence of the iteration
-//!   ([`TehlError::ThermalDiverged`]), a numerical failure with its history.
+//!   smallest change not halved over that many updates), or more than the update budget
+//!   (line: `max_thermal_updates`, `fallback_after_updates` for an attempt that has a
+//!   fallback after it, `continuation.rs`; point: `tehl.point.max_thermal_updates`) — is a
+//!   divergence of the iteration
+//!   ([`TehlError::ThermalDiverged`](super::TehlError::ThermalDiverged),
+//!   [`PointError::ThermalDiverged`](super::PointError::ThermalDiverged)), a numerical
+//!   failure with its history.
 
-use super::line::LineSolver;
+use super::anderson::Anderson;
 use super::lubricant::Lubricant;
-use super::{FilmSolution, TehlError};
+use super::thermal::HeatBudget;
 
 /// Whether `TEHL_TRACE` is set: each temperature update is then traced on stderr.
 fn trace_enabled() -> bool {
@@ -56,17 +67,147 @@ fn trace_enabled() -> bool {
 /// station whose own iteration found no root keeps its entry temperatures, which G(T) = T
 /// then passes trivially. Reported as a divergence (the fallbacks follow); the validation grid
 /// and the envelope corners assert the same 1 % on every converged case.
-const HEAT_BUDGET_TOLERANCE: f64 = 0.01;
+pub(super) const HEAT_BUDGET_TOLERANCE: f64 = 0.01;
 
 /// A stalled iteration is restarted from its best field with its damping β multiplied by
 /// this, down to [`MIN_RELAXATION`].
 const RELAXATION_CUT: f64 = 0.4;
 
 /// The smallest damping β of the outer iteration before a stall is reported.
-const MIN_RELAXATION: f64 = 0.1;
+pub(super) const MIN_RELAXATION: f64 = 0.1;
 
 /// Updates over which a steady rise of the hottest film temperature marks a physical runaway.
 pub const RISING_UPDATES: usize = 5;
+
+/// The limits of one outer iteration.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct CouplingParams {
+    /// Damping β of the first updates (`tehl.thermal_relaxation`).
+    pub relaxation: f64,
+    /// Smallest β a restart may take ([`MIN_RELAXATION`]); at or above `relaxation`: no
+    /// restarts.
+    pub min_relaxation: f64,
+    /// Temperature change below which the field has converged, K (`tehl.tolerance_t_k`).
+    pub tolerance_t_k: f64,
+    /// Hottest film temperature before a runaway or an overshoot, K
+    /// (`tehl.max_temperature_k`).
+    pub max_temperature_k: f64,
+    /// Temperature updates at most.
+    pub budget: usize,
+    /// Updates without progress that make a stall (`tehl.thermal_stall_updates`).
+    pub stall_updates: usize,
+    /// Largest relative heat-budget imbalance of a converged field
+    /// ([`HEAT_BUDGET_TOLERANCE`]).
+    pub heat_budget_tolerance: f64,
+}
+
+/// The buffers of the outer iteration over a temperature field of a given length (the part
+/// of a solver's field its energy sweep solves): Anderson's history, the field T an update
+/// starts from, its map G(T) and the best field so far. Allocates only in
+/// [`Coupling::new`].
+#[derive(Debug, Clone)]
+pub(super) struct Coupling {
+    anderson: Anderson,
+    entry: Vec<f64>,
+    mapped: Vec<f64>,
+    best: Vec<f64>,
+}
+
+impl Coupling {
+    /// Buffers for a field of `len` temperatures, Anderson memory `depth`.
+    pub fn new(len: usize, depth: usize) -> Self {
+        Coupling {
+            anderson: Anderson::new(len, depth),
+            entry: vec![0.0; len],
+            mapped: vec![0.0; len],
+            best: vec![0.0; len],
+        }
+    }
+
+    /// The field T the current update started from.
+    pub fn entry(&self) -> &[f64] {
+        &self.entry
+    }
+
+    /// Halve the last temperature update of `field` (towards T) and drop the acceleration's
+    /// history: for an update the pressures cannot follow.
+    pub fn halve_update(&mut self, field: &mut [f64]) {
+        self.anderson.reset();
+        for (t, t0) in field.iter_mut().zip(&self.entry) {
+            *t = t0 + 0.5 * (*t - t0);
+        }
+    }
+}
+
+/// Where the outer iteration stands when it stops, for the errors.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Progress {
+    /// Temperature updates done.
+    pub updates: usize,
+    /// Last largest temperature change of an update, K.
+    pub change_k: f64,
+    /// Smallest such change reached, K.
+    pub best_change_k: f64,
+    /// Update at which it was reached.
+    pub best_update: usize,
+    /// Hottest film temperature of the last update, K.
+    pub max_temperature_k: f64,
+}
+
+/// What a contact solver gives the outer iteration ([`iterate`]).
+pub(super) trait CoupledFilm {
+    /// A converged solve.
+    type Solution;
+    /// A failed one.
+    type Error;
+
+    /// The outer iteration's buffers and the temperature field they work on (the part of the
+    /// solver's field the energy sweep solves).
+    fn parts(&mut self) -> (&mut Coupling, &mut [f64]);
+
+    /// An update starts, `done` updates done so far.
+    fn begin_update(&mut self, done: usize);
+
+    /// G(T): one sweep of the energy equation at the current pressures, into the field;
+    /// returns the largest change from [`Coupling::entry`], K.
+    fn energy_sweep(&mut self, lub: &Lubricant) -> f64;
+
+    /// The largest residual a station of the last sweep was left at, K.
+    fn worst_station_residual_k(&self) -> f64;
+
+    /// Keep the current pressures as those of the best field.
+    fn save_pressures(&mut self);
+
+    /// Back to the best field's pressures (the field itself is restored); whether they are
+    /// converged.
+    fn restore_pressures(&mut self, lub: &Lubricant) -> bool;
+
+    /// Converge the pressures for the temperatures just updated, the last change of the map
+    /// being `change` (K); whether they are converged.
+    fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, Self::Error>;
+
+    /// Whether a failure of [`CoupledFilm::reconverge`] asks for more damping (else it ends
+    /// the iteration).
+    fn restartable(e: &Self::Error) -> bool;
+
+    /// The summary of the converged field after `updates` updates, the last change `change`,
+    /// with its heat budget.
+    fn solution(
+        &mut self,
+        lub: &Lubricant,
+        updates: usize,
+        change: f64,
+    ) -> (Self::Solution, HeatBudget);
+
+    /// The divergence error for `reason`.
+    fn diverged(&self, p: &Progress, reason: &'static str) -> Self::Error;
+
+    /// The runaway error: G(T) at `hottest` K after `updates` updates.
+    fn runaway(&self, updates: usize, hottest: f64) -> Self::Error;
+
+    /// One line on stderr for an update (`TEHL_TRACE`).
+    fn trace(&self, _update: usize, _change: f64, _hottest: f64) {}
+}
 
 /// What the outer iteration has seen: for the stall test and the runaway classification.
 #[derive(Debug, Clone, Copy)]
@@ -132,250 +273,169 @@ impl History {
         let at = |back: usize| self.hottest[(self.updates - back) % (RISING_UPDATES + 1)];
         (0..span).all(|b| at(b) > at(b + 1))
     }
+
+    /// The state for an error after an update of change `change` and G(T) at `hottest`.
+    fn progress(&self, change: f64, hottest: f64) -> Progress {
+        Progress {
+            updates: self.updates,
+            change_k: change,
+            best_change_k: self.best_change,
+            best_update: self.best_update,
+            max_temperature_k: hottest,
+        }
+    }
 }
 
 /// What to do after one update of the outer iteration.
-enum Verdict {
+enum Verdict<E> {
     /// Go on.
     Continue,
     /// Restart from the best field with more damping (or fail with this error if the
     /// damping is already at its least).
-    Damp(TehlError),
+    Damp(E),
 }
 
-impl LineSolver {
-    /// The outer temperature iteration from converged isothermal (or warm) pressures; `it`
-    /// Newton iterations done so far, `step` the last Newton step.
-    pub(super) fn thermal_iteration(
-        &mut self,
-        lub: &Lubricant,
-        mut it: usize,
-        mut step: f64,
-    ) -> Result<FilmSolution, TehlError> {
-        self.anderson.reset();
-        let mut hist = History::new();
-        let mut beta = self.cfg.thermal_relaxation;
-        self.last_updates = 0;
-        loop {
-            self.last_updates = hist.updates;
-            self.temp_entry.copy_from_slice(&self.temp);
-            let change = self.temperature_map(lub);
-            let hottest = self.temp.iter().fold(f64::NEG_INFINITY, |m, &t| m.max(t));
-            if change < hist.best_change {
-                self.save_best();
-            }
-            hist.record(change, hottest);
-            if trace_enabled() {
-                self.trace_update(hist.updates, change, it, step, hottest);
-            }
-            if change < self.cfg.tolerance_t_k && step < self.cfg.tolerance_p {
-                self.temp.copy_from_slice(&self.temp_entry);
-                if self.thermal.worst_station_residual_k() > self.cfg.tolerance_t_k {
-                    return Err(self.diverged(&hist, change, hottest, "a station without a root"));
-                }
-                let sol = self.finish(lub, true, it, hist.updates, step, change);
-                if sol.heat.imbalance().abs() > HEAT_BUDGET_TOLERANCE {
-                    return Err(self.diverged(&hist, change, hottest, "heat budget not closed"));
-                }
-                return Ok(sol);
-            }
-            let verdict = match self.check_progress(&mut hist, change, hottest, it)? {
-                Verdict::Continue => self.next_update(lub, beta, change, &mut it),
-                damp => Ok(damp),
-            };
-            match verdict {
-                Ok(Verdict::Continue) => step = self.last_step,
-                Ok(Verdict::Damp(e))
-                | Err(e @ (TehlError::Breakdown { .. } | TehlError::NotConverged { .. })) => {
-                    if beta <= MIN_RELAXATION || hist.best_change.is_infinite() {
-                        return Err(e);
-                    }
-                    // more damping, from the best field so far (its pressures converged)
-                    beta = (beta * RELAXATION_CUT).max(MIN_RELAXATION);
-                    hist.restart();
-                    self.anderson.reset();
-                    self.restore_best(lub);
-                    step = 0.0;
-                }
-                Err(e) => return Err(e),
-            }
-        }
-    }
-
-    /// One line on stderr for an update (`TEHL_TRACE`): where the temperature changed most.
-    fn trace_update(&self, update: usize, change: f64, it: usize, step: f64, hottest: f64) {
-        let (mut at, mut most) = (0, 0.0);
-        for (j, (a, b)) in self.temp.iter().zip(&self.temp_entry).enumerate() {
-            if (a - b).abs() > most {
-                most = (a - b).abs();
-                at = j;
-            }
-        }
-        let (i, k) = (at / self.nz, at % self.nz);
-        eprintln!(
-            "update {update}: change {change:.3e} K at node {i} (x/a {:.3}, layer {k}), \
-             hottest {hottest:.1} K, Newton {it} (step {step:.2e}), P {:.3}, H {:.4}, h0 {:.4e}, \
-             station residual {:.2e} K",
-            self.x[i],
-            self.p[i],
-            self.h[i],
-            self.h0,
-            self.thermal.worst_station_residual_k()
-        );
-    }
-
-    /// The accelerated temperature update from T (`temp_entry`) and G(T) (`temp`), then the
-    /// pressures converged for it.
-    fn next_update(
-        &mut self,
-        lub: &Lubricant,
-        beta: f64,
-        change: f64,
-        it: &mut usize,
-    ) -> Result<Verdict, TehlError> {
-        self.temp_prev.copy_from_slice(&self.temp);
-        self.anderson
-            .step(&self.temp_entry, &self.temp_prev, beta, &mut self.temp);
-        if self.floor_temperatures(lub) > self.cfg.max_temperature_k {
-            // the acceleration overshot; G(T) did not: take the plain step
-            self.anderson.reset();
-            self.temp.copy_from_slice(&self.temp_prev);
-        }
-        let tol = self.cfg.tolerance_p.max(1e-4 * change.min(1.0));
-        self.last_step = self.pressure_at_new_temperature(lub, it, tol)?;
-        Ok(Verdict::Continue)
-    }
-
-    /// The entry field of this update (whose pressures are converged) as the best so far.
-    fn save_best(&mut self) {
-        self.temp_best.copy_from_slice(&self.temp_entry);
-        self.p_best.copy_from_slice(&self.p);
-        self.h0_best = self.h0;
-    }
-
-    /// Back to the best field and its pressures (and the film and fluxes they give).
-    fn restore_best(&mut self, lub: &Lubricant) {
-        self.temp.copy_from_slice(&self.temp_best);
-        self.p.copy_from_slice(&self.p_best);
-        self.h0 = self.h0_best;
-        self.evaluate(lub, true);
-    }
-
-    /// A physical runaway is an error; a stall, too many updates or a film over the limit
-    /// without a steady rise ask for more damping.
-    fn check_progress(
-        &self,
-        hist: &mut History,
-        change: f64,
-        hottest: f64,
-        iteration: usize,
-    ) -> Result<Verdict, TehlError> {
-        let cfg = &self.cfg;
-        if hottest.is_finite() && hottest <= cfg.max_temperature_k {
-            if hist.updates >= self.update_budget {
-                return Err(self.diverged(hist, change, hottest, "too many updates"));
-            }
-            if hist.stalled(self.cfg.thermal_stall_updates) {
-                return Ok(Verdict::Damp(
-                    self.diverged(hist, change, hottest, "stalled"),
-                ));
-            }
-            return Ok(Verdict::Continue);
-        }
-        if hottest.is_finite() && hist.rising() {
-            return Err(TehlError::ThermalRunaway {
-                iteration,
-                max_temperature_k: hottest,
-                limit_k: cfg.max_temperature_k,
-                w_n_per_m: self.contact.load_n_per_m,
-                radius_m: self.contact.radius_m,
-            });
-        }
-        let e = self.diverged(hist, change, hottest, "film over the temperature limit");
-        Ok(Verdict::Damp(e))
-    }
-
-    fn diverged(
-        &self,
-        hist: &History,
-        change: f64,
-        hottest: f64,
-        reason: &'static str,
-    ) -> TehlError {
-        TehlError::ThermalDiverged {
-            updates: hist.updates,
-            reason,
-            change_k: change,
-            best_change_k: hist.best_change,
-            best_update: hist.best_update,
-            max_temperature_k: hottest,
-            station_residual_k: self.thermal.worst_station_residual_k(),
-            layers: self.nz,
-            w_n_per_m: self.contact.load_n_per_m,
-            radius_m: self.contact.radius_m,
-            u_e: self.contact.u_e,
-            u_s: self.contact.u_s,
-        }
-    }
-
-    /// Converge the pressures after a temperature update; if that breaks down (the update
-    /// went too far for the pressures to follow), restore the pressures, halve the
-    /// temperature update and retry, up to three times. Returns the last Newton step.
-    fn pressure_at_new_temperature(
-        &mut self,
-        lub: &Lubricant,
-        it: &mut usize,
-        tol: f64,
-    ) -> Result<f64, TehlError> {
-        self.p_entry.copy_from_slice(&self.p);
-        let h0_entry = self.h0;
-        let mut attempt = 0;
-        loop {
-            let outcome = match self.evaluate(lub, true) {
-                Some(mut merit) => self.newton_loop(lub, true, it, &mut merit, tol),
-                None => Err(self.breakdown(*it, "film not positive after temperature update")),
-            };
-            match outcome {
-                Err(TehlError::Breakdown { .. }) if attempt < 3 => {
-                    attempt += 1;
-                    self.anderson.reset();
-                    self.p.copy_from_slice(&self.p_entry);
-                    self.h0 = h0_entry;
-                    for (t, t0) in self.temp.iter_mut().zip(&self.temp_entry) {
-                        *t = t0 + 0.5 * (*t - t0);
-                    }
-                }
-                other => return other,
-            }
-        }
-    }
-
-    /// G(T): one sweep of the energy equation at the current pressures (into `temp`);
-    /// returns the largest change from `temp_entry`, K.
-    fn temperature_map(&mut self, lub: &Lubricant) -> f64 {
-        self.node_fields(lub, true);
-        let contact = self.sc.sweep_contact();
-        let inp = (self.nodes).input(self.thermal_first, self.sc.dx_m(), &contact, &self.cfg);
-        self.thermal.sweep(lub, &inp, &mut self.temp);
-        let change = self
-            .temp
+/// The outer temperature iteration of `film` from its converged start (`pressures_ok`: its
+/// pressures converged for its temperatures), with the limits `prm` (module doc).
+pub(super) fn iterate<F: CoupledFilm>(
+    film: &mut F,
+    lub: &Lubricant,
+    prm: &CouplingParams,
+    mut pressures_ok: bool,
+) -> Result<F::Solution, F::Error> {
+    film.parts().0.anderson.reset();
+    let mut hist = History::new();
+    let mut beta = prm.relaxation;
+    loop {
+        film.begin_update(hist.updates);
+        let (c, field) = film.parts();
+        c.entry.copy_from_slice(field);
+        let change = film.energy_sweep(lub);
+        let hottest = film
+            .parts()
+            .1
             .iter()
-            .zip(&self.temp_entry)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        self.last_dt = change;
-        change
-    }
-
-    /// Floor the mixed temperatures at T0; returns the hottest (NaN propagates as +∞).
-    fn floor_temperatures(&mut self, lub: &Lubricant) -> f64 {
-        let mut tmax = f64::NEG_INFINITY;
-        for t in self.temp.iter_mut() {
-            if t.is_nan() {
-                tmax = f64::INFINITY;
-            }
-            *t = t.max(lub.t0_k);
-            tmax = tmax.max(*t);
+            .fold(f64::NEG_INFINITY, |m, &t| m.max(t));
+        if change < hist.best_change {
+            save_best(film);
         }
-        tmax
+        hist.record(change, hottest);
+        if trace_enabled() {
+            film.trace(hist.updates, change, hottest);
+        }
+        if change < prm.tolerance_t_k && pressures_ok {
+            return converged(film, lub, prm, &hist.progress(change, hottest));
+        }
+        let e = match check_progress(film, prm, &mut hist, change, hottest)? {
+            Verdict::Continue => match next_update(film, lub, prm, beta, change) {
+                Ok(ok) => {
+                    pressures_ok = ok;
+                    continue;
+                }
+                Err(e) if F::restartable(&e) => e,
+                Err(e) => return Err(e),
+            },
+            Verdict::Damp(e) => e,
+        };
+        if beta <= prm.min_relaxation || hist.best_change.is_infinite() {
+            return Err(e);
+        }
+        // more damping, from the best field so far (its pressures converged)
+        beta = (beta * RELAXATION_CUT).max(prm.min_relaxation);
+        hist.restart();
+        let (c, field) = film.parts();
+        c.anderson.reset();
+        field.copy_from_slice(&c.best);
+        pressures_ok = film.restore_pressures(lub);
     }
+}
+
+/// The entry field of this update (whose pressures are converged) as the best so far.
+fn save_best<F: CoupledFilm>(film: &mut F) {
+    let (c, _) = film.parts();
+    c.best.copy_from_slice(&c.entry);
+    film.save_pressures();
+}
+
+/// The field has settled: back to T (G(T) is within the tolerance of it), then the station
+/// and heat-budget guards on the summary.
+fn converged<F: CoupledFilm>(
+    film: &mut F,
+    lub: &Lubricant,
+    prm: &CouplingParams,
+    p: &Progress,
+) -> Result<F::Solution, F::Error> {
+    let (c, field) = film.parts();
+    field.copy_from_slice(&c.entry);
+    if film.worst_station_residual_k() > prm.tolerance_t_k {
+        return Err(film.diverged(p, "a station without a root"));
+    }
+    let (sol, heat) = film.solution(lub, p.updates, p.change_k);
+    if heat.imbalance().abs() > prm.heat_budget_tolerance {
+        return Err(film.diverged(p, "heat budget not closed"));
+    }
+    Ok(sol)
+}
+
+/// A physical runaway is an error; a stall, too many updates or a film over the limit
+/// without a steady rise ask for more damping.
+fn check_progress<F: CoupledFilm>(
+    film: &F,
+    prm: &CouplingParams,
+    hist: &mut History,
+    change: f64,
+    hottest: f64,
+) -> Result<Verdict<F::Error>, F::Error> {
+    if hottest.is_finite() && hottest <= prm.max_temperature_k {
+        if hist.updates >= prm.budget {
+            let p = hist.progress(change, hottest);
+            return Err(film.diverged(&p, "too many updates"));
+        }
+        if hist.stalled(prm.stall_updates) {
+            let p = hist.progress(change, hottest);
+            return Ok(Verdict::Damp(film.diverged(&p, "stalled")));
+        }
+        return Ok(Verdict::Continue);
+    }
+    if hottest.is_finite() && hist.rising() {
+        return Err(film.runaway(hist.updates, hottest));
+    }
+    let p = hist.progress(change, hottest);
+    Ok(Verdict::Damp(
+        film.diverged(&p, "film over the temperature limit"),
+    ))
+}
+
+/// The accelerated temperature update from T and G(T) (the plain step where the
+/// acceleration overshoots the temperature limit), then the pressures converged for it;
+/// whether they are.
+fn next_update<F: CoupledFilm>(
+    film: &mut F,
+    lub: &Lubricant,
+    prm: &CouplingParams,
+    beta: f64,
+    change: f64,
+) -> Result<bool, F::Error> {
+    let (c, field) = film.parts();
+    c.mapped.copy_from_slice(field);
+    c.anderson.step(&c.entry, &c.mapped, beta, field);
+    if floor_temperatures(field, lub.t0_k) > prm.max_temperature_k {
+        // the acceleration overshot; G(T) did not: take the plain step
+        c.anderson.reset();
+        field.copy_from_slice(&c.mapped);
+    }
+    film.reconverge(lub, change)
+}
+
+/// Floor the mixed temperatures at `t0`; returns the hottest (NaN propagates as +∞).
+fn floor_temperatures(field: &mut [f64], t0: f64) -> f64 {
+    let mut tmax = f64::NEG_INFINITY;
+    for t in field.iter_mut() {
+        if t.is_nan() {
+            tmax = f64::INFINITY;
+        }
+        *t = t.max(t0);
+        tmax = tmax.max(*t);
+    }
+    tmax
 }

@@ -30,9 +30,9 @@
 //! finer-film fallback solver); a solve allocates nothing. [`FilmSolution`] is a plain summary; the profiles are read from the
 //! solver ([`LineSolver::pressure`] …) or copied out with [`LineSolver::profiles`].
 
-use super::anderson::Anderson;
 use super::closed_form::{groups, hertz, moes_h_c};
 use super::contact::LineContact;
+use super::coupling::Coupling;
 use super::deformation;
 use super::ladder;
 use super::lubricant::Lubricant;
@@ -207,9 +207,6 @@ pub struct LineSolver {
     pub(super) piv: Vec<usize>,
     pub(super) col: Column,
     pub(super) temp: Vec<f64>,
-    pub(super) temp_prev: Vec<f64>,
-    pub(super) temp_entry: Vec<f64>,
-    pub(super) temp_best: Vec<f64>,
     pub(super) p_best: Vec<f64>,
     pub(super) h0_best: f64,
     pub(super) thermal_first: usize,
@@ -221,7 +218,11 @@ pub struct LineSolver {
     pub(super) residual_p: f64,
     pub(super) last_step: f64,
     pub(super) last_dt: f64,
-    pub(super) anderson: Anderson,
+    /// The outer temperature iteration's buffers (`coupling.rs`).
+    pub(super) outer: Coupling,
+    /// Newton iterations and the last Newton step of the solve under way (thermal iteration).
+    pub(super) newton_it: usize,
+    pub(super) newton_step: f64,
     pub(super) phi: Vec<f64>,
     pub(super) wa: Vec<f64>,
     pub(super) wb: Vec<f64>,
@@ -290,9 +291,6 @@ impl LineSolver {
             piv: vec![0; n - 1],
             col: Column::new(nz),
             temp: z(n * nz),
-            temp_prev: z(n * nz),
-            temp_entry: z(n * nz),
-            temp_best: z(n * nz),
             p_best: z(n),
             h0_best: 0.0,
             thermal_first: 1,
@@ -315,7 +313,9 @@ impl LineSolver {
             residual_p: 0.0,
             last_step: 0.0,
             last_dt: 0.0,
-            anderson: Anderson::new(n * nz, settings.anderson_depth),
+            outer: Coupling::new(n * nz, settings.anderson_depth),
+            newton_it: 0,
+            newton_step: 0.0,
             phi: z(n),
             wa: z(n),
             wb: z(n),
@@ -591,7 +591,7 @@ impl LineSolver {
     }
 
     /// The isothermal Newton iteration to convergence; then, when `thermal`, the outer
-    /// temperature iteration of `coupling.rs`.
+    /// temperature iteration of `coupling.rs` (`line_coupling.rs`).
     fn run(&mut self, lub: &Lubricant, thermal: bool) -> Result<FilmSolution, TehlError> {
         let mut it = 0;
         let mut merit = self.evaluate(lub, false).ok_or_else(|| {

@@ -16,7 +16,8 @@
 //! | `thermal.rs` | energy equation across the film (conservative finite volumes), Jaeger moving-source surface temperatures, heat budget | §5 |
 //! | `station.rs` | one station of the energy equation, solved implicitly with its dissipation | §5 |
 //! | `line.rs` | [`LineSolver`]: the Newton iteration on the pressures; [`FilmSolution`] | §5, §7 |
-//! | `coupling.rs` | the outer temperature iteration: Anderson, damping restarts, divergence vs runaway | §5 |
+//! | `coupling.rs` | the outer temperature iteration of both solvers: Anderson, damping restarts, the station and heat-budget guards, divergence vs runaway | §5, §6 |
+//! | `line_coupling.rs` | [`LineSolver`]'s side of it: the energy sweep over the grid, Newton after each update | §5 |
 //! | `continuation.rs` | fallbacks of a failed solve: a finer film, continuation in speed | §5 |
 //! | `ladder.rs` | [`film_ladder`]: the finer films a failed thermal film moves to (11 → 21 → 41), for the solver and the chain | §5 |
 //! | `anderson.rs` | Anderson acceleration of the outer temperature iteration | — |
@@ -73,6 +74,7 @@ mod deformation;
 mod dense;
 mod ladder;
 mod line;
+mod line_coupling;
 pub mod lubricant;
 pub mod map;
 mod multigrid;

@@ -11,12 +11,14 @@
 //! Method: FAS multigrid with a full-multigrid start (`multigrid.rs`) from the dry Hertz
 //! pressure on the coarsest grid with H00 placing the central film at Nijenbanning's h_c;
 //! V-cycles on the finest grid until the mean residual and the load residual are below
-//! `tehl.point.tolerance` and `tolerance_load`. Thermal: the line solver's outer iteration —
-//! T ← AA(T, G(T)) with Anderson acceleration (`anderson.rs`), G one sweep of the line
-//! solver's energy equation (`Thermal::sweep`: convection along x, conduction across the
-//! film, the implicit station solve with its shear stress and Poiseuille flux, Jaeger's
-//! moving-source surface temperatures) on each line y = const at the current pressures —
-//! with V-cycles bringing the pressures back to convergence after each update.
+//! `tehl.point.tolerance` and `tolerance_load`. Thermal: the line solver's outer iteration,
+//! the one of `coupling.rs` with its guards (damping restarts, the station and heat-budget
+//! tests, runaway told apart from divergence) — T ← AA(T, G(T)) with Anderson acceleration
+//! (`anderson.rs`), G one sweep of the line solver's energy equation (`Thermal::sweep`:
+//! convection along x, conduction across the film, the implicit station solve with its
+//! shear stress and Poiseuille flux, Jaeger's moving-source surface temperatures) on each
+//! line y = const at the current pressures — with V-cycles bringing the pressures back to
+//! convergence after each update.
 //!
 //! The energy equation in x, y, z: each grid line y = const is one march of the line
 //! solver's energy equation (the heat convected along x by u(x, y, z), conducted across z,
@@ -31,9 +33,10 @@
 //! The problem is symmetric in y: the temperatures are solved on the lines y ≥ 0 and mirrored.
 //! Allocation: [`PointSolver::new`] allocates every buffer; a solve allocates nothing.
 
-use super::anderson::Anderson;
 use super::closed_form::{hertz_point, nijenbanning_h_c, point_groups};
 use super::contact::PointContact;
+use super::coupling::{self, CoupledFilm, Coupling, CouplingParams, Progress};
+use super::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use super::lubricant::Lubricant;
 use super::multigrid::{central_value, CycleRecord, Multigrid, Physics};
 use super::rheology::{Column, Law};
@@ -78,29 +81,43 @@ pub enum PointError {
         /// R_y, m.
         ry_m: f64,
     },
-    /// The temperature field stopped changing while a station of the energy equation was
-    /// left without a root (its scaled residual above `tehl.tolerance_t_k`): not a solution
-    /// (the line solver's "a station without a root", `coupling.rs`).
+    /// The temperature iteration did not settle (`coupling.rs`, the line solver's
+    /// `TehlError::ThermalDiverged`): a numerical failure, with its history. `reason`:
+    /// "stalled", "too many updates" (`tehl.point.max_thermal_updates`), "film over the
+    /// temperature limit", "a station without a root" (the field stopped changing with a
+    /// station of the energy equation left at a residual above `tehl.tolerance_t_k`: try
+    /// more layers, `tehl.film_layers`) or "heat budget not closed".
     #[error(
-        "point TEHL temperature iteration stopped after {updates} updates with a station of \
-         the energy equation left at a residual of {station_residual_k:.2e} K (last \
-         temperature change {residual_t_k:.3e} K) at F = {load_n:.6e} N, {layers} film \
-         layers: try more layers (tehl.film_layers)"
+        "point TEHL temperature iteration diverged ({reason}) after {updates} updates at \
+         F = {load_n:.6e} N: last temperature change {change_k:.3e} K, smallest \
+         {best_change_k:.3e} K at update {best_update}, hottest film \
+         {max_temperature_k:.1} K, largest station residual {station_residual_k:.2e} K, \
+         {layers} film layers"
     )]
-    StationWithoutRoot {
+    ThermalDiverged {
         /// Temperature updates done.
         updates: usize,
-        /// Largest scaled station residual, K.
+        /// Which test stopped it.
+        reason: &'static str,
+        /// Last largest temperature change of an update, K.
+        change_k: f64,
+        /// Smallest such change reached, K.
+        best_change_k: f64,
+        /// Update at which it was reached.
+        best_update: usize,
+        /// Hottest film temperature of the last update, K.
+        max_temperature_k: f64,
+        /// Largest scaled residual a station of the energy equation was left at in the last
+        /// update, over all rows, K.
         station_residual_k: f64,
-        /// Last largest temperature change, K.
-        residual_t_k: f64,
-        /// Load, N.
-        load_n: f64,
         /// Layers across the film.
         layers: usize,
+        /// Load, N.
+        load_n: f64,
     },
-    /// The film temperature exceeded `tehl.max_temperature_k`, or the iterate lost its
-    /// numbers.
+    /// A physical thermal runaway: the hottest film temperature of the energy sweep rose at
+    /// every one of the last `coupling::RISING_UPDATES` updates and passed
+    /// `tehl.max_temperature_k`.
     #[error(
         "point TEHL thermal runaway after {updates} temperature updates: film temperature \
          {max_temperature_k:.1} K (limit {limit_k} K) at F = {load_n:.6e} N"
@@ -213,14 +230,18 @@ pub struct PointSolver {
     mg: Multigrid,
     nz: usize,
     thermal: Thermal,
-    anderson: Anderson,
+    /// The outer temperature iteration's buffers over the rows y ≥ 0 (`coupling.rs`).
+    outer: Coupling,
     col: Column,
     /// The flow of the row being swept (the energy equation takes the whole gap as filled).
     rows: SweepFields,
     /// Poiseuille flux through the faces of that row, kg/(m s).
     qface: Vec<f64>,
-    temp_entry: Vec<f64>,
-    temp_map: Vec<f64>,
+    /// One row's temperatures, for the summary's sweep of each row.
+    row_scratch: Vec<f64>,
+    /// The finest grid's pressures and gap H00 of the best temperature field so far.
+    p_best: Vec<f64>,
+    h00_best: f64,
     ph: Physics,
     contact: PointContact,
     hertz_k: f64,
@@ -244,12 +265,13 @@ impl PointSolver {
             mg,
             nz,
             thermal: Thermal::new(n, nz),
-            anderson: Anderson::new(half, settings.anderson_depth),
+            outer: Coupling::new(half, settings.anderson_depth),
             col: Column::new(nz),
             rows: SweepFields::new(n, nz),
             qface: vec![0.0; n],
-            temp_entry: vec![0.0; half],
-            temp_map: vec![0.0; half],
+            row_scratch: vec![0.0; n * nz],
+            p_best: vec![0.0; n * n],
+            h00_best: 0.0,
             station_residual_k: 0.0,
             ph: Physics {
                 a: 1.0,
@@ -309,7 +331,18 @@ impl PointSolver {
         if !thermal {
             return Ok(self.finish(lub, 0, 0.0));
         }
-        self.thermal_loop(lub)
+        self.ph.thermal = true;
+        let (cfg, pc) = (&self.cfg, &self.cfg.point);
+        let prm = CouplingParams {
+            relaxation: cfg.thermal_relaxation,
+            min_relaxation: MIN_RELAXATION,
+            tolerance_t_k: cfg.tolerance_t_k,
+            max_temperature_k: cfg.max_temperature_k,
+            budget: pc.max_thermal_updates,
+            stall_updates: cfg.thermal_stall_updates,
+            heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
+        };
+        coupling::iterate(self, lub, &prm, true)
     }
 
     /// Validate, set the scales, the domain and every level's kernel.
@@ -421,59 +454,6 @@ impl PointSolver {
         }
     }
 
-    /// The outer temperature iteration (module doc).
-    fn thermal_loop(&mut self, lub: &Lubricant) -> Result<PointSolution, PointError> {
-        self.ph.thermal = true;
-        self.anderson.reset();
-        let beta = self.cfg.thermal_relaxation;
-        let pc = self.cfg.point.clone();
-        let mut pressure_ok = true;
-        for update in 1..=pc.max_thermal_updates {
-            let off = self.half_offset();
-            let top = self.mg.levels.len() - 1;
-            self.temp_entry
-                .copy_from_slice(&self.mg.levels[top].temp[off..]);
-            let change = self.temperature_map(lub);
-            if change < self.cfg.tolerance_t_k && pressure_ok {
-                if self.station_residual_k > self.cfg.tolerance_t_k {
-                    return Err(PointError::StationWithoutRoot {
-                        updates: update,
-                        station_residual_k: self.station_residual_k,
-                        residual_t_k: change,
-                        load_n: self.contact.load_n,
-                        layers: self.nz,
-                    });
-                }
-                let top_lv = &mut self.mg.levels[top];
-                top_lv.temp[off..].copy_from_slice(&self.temp_entry);
-                self.mirror_temperatures();
-                return Ok(self.finish(lub, update, change));
-            }
-            self.temp_map
-                .copy_from_slice(&self.mg.levels[top].temp[off..]);
-            let out = &mut self.mg.levels[top].temp[off..];
-            self.anderson
-                .step(&self.temp_entry, &self.temp_map, beta, out);
-            self.check_temperatures(lub, update)?;
-            self.mirror_temperatures();
-            let rec = match self.converge(lub, pc.thermal_cycles, change) {
-                Ok(r) => r,
-                Err(PointError::NotConverged { .. }) => {
-                    let top = self.mg.levels.len() - 1;
-                    self.mg.measure(top, lub, &self.ph)
-                }
-                Err(e) => return Err(e),
-            };
-            pressure_ok = self.is_converged(&rec);
-            if self.cycles > pc.max_cycles + pc.max_thermal_updates * pc.thermal_cycles {
-                return Err(self.not_converged(&rec, change));
-            }
-        }
-        let top = self.mg.levels.len() - 1;
-        let rec = self.mg.measure(top, lub, &self.ph);
-        Err(self.not_converged(&rec, f64::NAN))
-    }
-
     /// Index of the first temperature of the centre row (y = 0).
     fn half_offset(&self) -> usize {
         let lv = self.mg.finest();
@@ -490,25 +470,6 @@ impl PointSolver {
             let src = (ny - 1 - j) * row;
             lv.temp.copy_within(src..src + row, j * row);
         }
-    }
-
-    /// Floor the temperatures at T0 and stop a runaway.
-    fn check_temperatures(&mut self, lub: &Lubricant, updates: usize) -> Result<(), PointError> {
-        let off = self.half_offset();
-        let mut tmax = f64::NEG_INFINITY;
-        for t in self.mg.finest_mut().temp[off..].iter_mut() {
-            *t = t.max(lub.t0_k);
-            tmax = tmax.max(*t);
-        }
-        if tmax.is_nan() || tmax > self.cfg.max_temperature_k {
-            return Err(PointError::ThermalRunaway {
-                updates,
-                max_temperature_k: tmax,
-                limit_k: self.cfg.max_temperature_k,
-                load_n: self.contact.load_n,
-            });
-        }
-        Ok(())
     }
 
     /// G(T): one energy sweep on every line y ≥ 0 at the current pressures (into the finest
@@ -530,7 +491,7 @@ impl PointSolver {
             self.station_residual_k = self
                 .station_residual_k
                 .max(self.thermal.worst_station_residual_k());
-            for (a, b) in t.iter().zip(&self.temp_entry[off..off + nx * nz]) {
+            for (a, b) in t.iter().zip(&self.outer.entry()[off..off + nx * nz]) {
                 change = change.max((a - b).abs());
             }
         }
@@ -595,9 +556,9 @@ impl PointSolver {
                 // the dissipation of this row: one sweep on a copy would allocate; the
                 // budget of the converged field uses the last sweep's dissipation per row,
                 // so re-run the sweep on the row (it is the fixed point: changes ~ tolerance)
-                self.temp_map[..nx * nz].copy_from_slice(t);
-                self.thermal.sweep(lub, &inp, &mut self.temp_map[..nx * nz]);
-                let b = self.thermal.budget(lub, &inp, &self.temp_map[..nx * nz]);
+                self.row_scratch.copy_from_slice(t);
+                self.thermal.sweep(lub, &inp, &mut self.row_scratch);
+                let b = self.thermal.budget(lub, &inp, &self.row_scratch);
                 heat.generated_w_per_m += w * b.generated_w_per_m;
                 heat.to_solids_w_per_m += w * b.to_solids_w_per_m;
                 heat.convected_w_per_m += w * b.convected_w_per_m;
@@ -721,6 +682,103 @@ impl PointSolver {
             h_m: lv.h.iter().map(|v| v * ph.hs).collect(),
             t_surface_k: (0..n).map(surf).collect(),
             t_film_k: (0..n).map(film).collect(),
+        }
+    }
+}
+
+/// The point solver's side of the outer temperature iteration (`coupling.rs`): G(T) one
+/// energy sweep on every row y ≥ 0 (the field the iteration works on; mirrored onto y < 0
+/// before the pressures use it), the pressures re-converged by at most
+/// `tehl.point.thermal_cycles` V-cycles after each update.
+impl CoupledFilm for PointSolver {
+    type Solution = PointSolution;
+    type Error = PointError;
+
+    fn parts(&mut self) -> (&mut Coupling, &mut [f64]) {
+        let off = self.half_offset();
+        let lv = self.mg.finest_mut();
+        (&mut self.outer, &mut lv.temp[off..])
+    }
+
+    fn begin_update(&mut self, _done: usize) {}
+
+    fn energy_sweep(&mut self, lub: &Lubricant) -> f64 {
+        self.temperature_map(lub)
+    }
+
+    fn worst_station_residual_k(&self) -> f64 {
+        self.station_residual_k
+    }
+
+    fn save_pressures(&mut self) {
+        let lv = self.mg.finest();
+        self.p_best.copy_from_slice(&lv.p);
+        self.h00_best = lv.h00;
+    }
+
+    fn restore_pressures(&mut self, lub: &Lubricant) -> bool {
+        self.mirror_temperatures();
+        let lv = self.mg.finest_mut();
+        lv.p.copy_from_slice(&self.p_best);
+        lv.h00 = self.h00_best;
+        let top = self.mg.levels.len() - 1;
+        let rec = self.mg.measure(top, lub, &self.ph);
+        self.is_converged(&rec)
+    }
+
+    fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, PointError> {
+        self.mirror_temperatures();
+        let pc = &self.cfg.point;
+        let (cycles, updates, max) = (pc.thermal_cycles, pc.max_thermal_updates, pc.max_cycles);
+        let rec = match self.converge(lub, cycles, change) {
+            Ok(r) => r,
+            Err(PointError::NotConverged { .. }) => {
+                let top = self.mg.levels.len() - 1;
+                self.mg.measure(top, lub, &self.ph)
+            }
+            Err(e) => return Err(e),
+        };
+        if self.cycles > max + updates * cycles {
+            return Err(self.not_converged(&rec, change));
+        }
+        Ok(self.is_converged(&rec))
+    }
+
+    fn restartable(e: &PointError) -> bool {
+        matches!(e, PointError::NotConverged { .. })
+    }
+
+    fn solution(
+        &mut self,
+        lub: &Lubricant,
+        updates: usize,
+        change: f64,
+    ) -> (PointSolution, HeatBudget) {
+        self.mirror_temperatures();
+        let sol = self.finish(lub, updates, change);
+        (sol, sol.heat)
+    }
+
+    fn diverged(&self, p: &Progress, reason: &'static str) -> PointError {
+        PointError::ThermalDiverged {
+            updates: p.updates,
+            reason,
+            change_k: p.change_k,
+            best_change_k: p.best_change_k,
+            best_update: p.best_update,
+            max_temperature_k: p.max_temperature_k,
+            station_residual_k: self.station_residual_k,
+            layers: self.nz,
+            load_n: self.contact.load_n,
+        }
+    }
+
+    fn runaway(&self, updates: usize, hottest: f64) -> PointError {
+        PointError::ThermalRunaway {
+            updates,
+            max_temperature_k: hottest,
+            limit_k: self.cfg.max_temperature_k,
+            load_n: self.contact.load_n,
         }
     }
 }
