@@ -78,12 +78,12 @@ impl LineSolver {
         lub: &Lubricant,
         thermal: bool,
     ) -> Option<FilmSolution> {
-        let mut coarse = self.coarse.take()?;
+        let mut coarse = self.fallbacks.coarse.take()?;
         let outcome = match coarse.solve_robust(c, lub, thermal, false) {
             Err(_) => None,
             Ok(_) => self.solve_started_at(coarse.current(), c, lub, thermal),
         };
-        self.coarse = Some(coarse);
+        self.fallbacks.coarse = Some(coarse);
         outcome.map(|sol| FilmSolution {
             continuation_steps: sol.continuation_steps + 1,
             ..sol
@@ -98,18 +98,18 @@ impl LineSolver {
         lub: &Lubricant,
         thermal: bool,
     ) -> Option<FilmSolution> {
-        self.on_fine = false;
-        self.update_budget = self.cfg.max_thermal_updates;
+        self.fallbacks.on_fine = false;
+        self.fallbacks.update_budget = self.settings().max_thermal_updates;
         self.warm_from(src);
         if let Ok(sol) = self.solve_direct(c, lub, thermal, true) {
             return Some(sol);
         }
-        let fine = self.fine.as_deref_mut().filter(|_| thermal)?;
-        fine.on_fine = false;
-        fine.update_budget = fine.cfg.max_thermal_updates;
+        let fine = self.fallbacks.fine.as_deref_mut().filter(|_| thermal)?;
+        fine.fallbacks.on_fine = false;
+        fine.fallbacks.update_budget = fine.settings().max_thermal_updates;
         fine.warm_from(src);
         let sol = fine.solve_direct(c, lub, thermal, true).ok()?;
-        self.on_fine = true;
+        self.fallbacks.on_fine = true;
         Some(sol)
     }
 
@@ -122,10 +122,12 @@ impl LineSolver {
         thermal: bool,
         budget: usize,
     ) -> Result<FilmSolution, TehlError> {
-        match self.fine.as_deref_mut() {
-            Some(fine) if self.on_fine => fine.solve_warm_on_current(c, lub, thermal, budget),
+        match self.fallbacks.fine.as_deref_mut() {
+            Some(fine) if self.fallbacks.on_fine => {
+                fine.solve_warm_on_current(c, lub, thermal, budget)
+            }
             _ => {
-                self.update_budget = budget;
+                self.fallbacks.update_budget = budget;
                 self.solve_direct(c, lub, thermal, true)
             }
         }
@@ -141,18 +143,18 @@ impl LineSolver {
         thermal: bool,
         budget: usize,
     ) -> Result<FilmSolution, TehlError> {
-        self.on_fine = false;
-        self.update_budget = budget;
+        self.fallbacks.on_fine = false;
+        self.fallbacks.update_budget = budget;
         let e = match self.solve_direct(c, lub, thermal, false) {
-            Err(e) if e.retry_by_continuation() && self.last_updates > 0 => e,
+            Err(e) if e.retry_by_continuation() && self.fallbacks.last_updates > 0 => e,
             other => return other,
         };
-        let Some(fine) = self.fine.as_deref_mut() else {
+        let Some(fine) = self.fallbacks.fine.as_deref_mut() else {
             return Err(e);
         };
         match fine.solve_on_finer_films(c, lub, thermal, budget) {
             Ok(sol) => {
-                self.on_fine = true;
+                self.fallbacks.on_fine = true;
                 Ok(sol)
             }
             Err(_) => Err(e),
@@ -168,19 +170,19 @@ impl LineSolver {
         warm: bool,
     ) -> Result<FilmSolution, TehlError> {
         let (quick, full) = (
-            self.cfg.fallback_after_updates,
-            self.cfg.max_thermal_updates,
+            self.settings().fallback_after_updates,
+            self.settings().max_thermal_updates,
         );
-        let continuation = self.cfg.continuation;
-        let refine = thermal && self.fine.is_some();
-        if warm && self.on_fine {
+        let continuation = self.settings().continuation;
+        let refine = thermal && self.fallbacks.fine.is_some();
+        if warm && self.fallbacks.on_fine {
             let budget = if continuation { quick } else { full };
             if let Ok(sol) = self.solve_warm_on_current(c, lub, thermal, budget) {
                 return Ok(sol);
             }
         }
-        self.on_fine = false;
-        self.update_budget = if refine || continuation { quick } else { full };
+        self.fallbacks.on_fine = false;
+        self.fallbacks.update_budget = if refine || continuation { quick } else { full };
         let mut outcome = self.solve_direct(c, lub, thermal, warm);
         if warm && matches!(&outcome, Err(e) if e.retry_by_continuation()) {
             outcome = self.solve_direct(c, lub, thermal, false);
@@ -191,9 +193,10 @@ impl LineSolver {
         };
         // a failure of the temperature iteration (not of the isothermal start) may need a
         // finer film; the continuation then runs on it
-        if refine && self.last_updates > 0 {
-            self.on_fine = true;
+        if refine && self.fallbacks.last_updates > 0 {
+            self.fallbacks.on_fine = true;
             let fine = self
+                .fallbacks
                 .fine
                 .as_deref_mut()
                 .expect("refine implies a fine solver");
@@ -208,8 +211,9 @@ impl LineSolver {
             if !continuation {
                 return Err(fe);
             }
-            self.on_fine = true;
+            self.fallbacks.on_fine = true;
             let fine = self
+                .fallbacks
                 .fine
                 .as_deref_mut()
                 .expect("refine implies a fine solver");
@@ -244,11 +248,11 @@ impl LineSolver {
             last: Box::new(last),
         };
         let (quick, full) = (
-            self.cfg.fallback_after_updates,
-            self.cfg.max_thermal_updates,
+            self.settings().fallback_after_updates,
+            self.settings().max_thermal_updates,
         );
         // a slower contact that converges
-        self.update_budget = quick;
+        self.fallbacks.update_budget = quick;
         let mut f = 0.5;
         let mut steps = 0;
         loop {
@@ -266,7 +270,7 @@ impl LineSolver {
         loop {
             let next = (f * ratio).min(1.0);
             steps += 1;
-            self.update_budget = if next >= 1.0 { full } else { quick };
+            self.fallbacks.update_budget = if next >= 1.0 { full } else { quick };
             match self.solve_direct(&scaled(next), lub, thermal, true) {
                 Ok(sol) if next >= 1.0 => {
                     return Ok(FilmSolution {

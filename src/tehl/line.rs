@@ -13,35 +13,35 @@
 //! X = x/a); converged when the Newton step is below `tolerance_p` (the last steps are
 //! quadratic). Thermal: then the outer temperature iteration of `coupling.rs` (Anderson-
 //! accelerated energy sweeps of `thermal.rs`, the pressures re-converged after each update,
-//! damping restarts on a stall; divergence told apart from a runaway). A direct solve that
-//! fails is retried on a finer film and by continuation in speed (`continuation.rs`). The
-//! film thickness is second order in the grid spacing on smooth parts of the solution; the
-//! measured order is in docs/tehl-line.md.
+//! damping restarts on a stall; divergence told apart from a runaway; the line solver's side
+//! in `line_coupling.rs`). A direct solve that fails is retried on a finer film and by
+//! continuation in speed (`continuation.rs`). The film thickness is second order in the grid
+//! spacing on smooth parts of the solution; the measured order is in docs/tehl-line.md. The
+//! domain rule is in `grid.rs`.
 //!
-//! Domain: X_in = −max(`inlet_half_widths`, 1 + `inlet_film_lengths`·√(2H)),
-//! X_out = max(`outlet_half_widths`, 1 + `outlet_film_lengths`·√(2H)), H Moes' central film in
-//! units of a²/R and √(2H) = √(2Rh)/a the length over which a film of that thickness builds
-//! its pressure: [−2.1, 1.4] at M = 100, [−5.4, 2.5] at the study's 3-2 point, [−10, 4] at
-//! M = 2; with a fixed node count the heavy loads get the finer grid they need. Twelve film
-//! lengths instead of six change h_c by at most 0.3 % for M = 2–20, L = 10–15 (docs/tehl-line.md); only
-//! the rigid–isoviscous limit, whose inlet pressure decays like 1/x, needs more.
+//! State: [`LineSolver`] owns a few parts, each with the file that changes it — the grid and
+//! scales of the contact (`grid.rs`'s `Grid`, set by its `prepare`), the pressures and the
+//! Newton work space (`reynolds.rs`'s `Reynolds`), the temperature side (`Heat`: the field,
+//! the sweep's buffers, the outer iteration's, `line_coupling.rs`), the fallback solvers
+//! (`Fallbacks`, `continuation.rs`) and the warm start (`Warm`, this file).
 //!
 //! Allocation: [`LineSolver::new`] allocates every buffer for the configured grid (and the
-//! finer-film fallback solver); a solve allocates nothing. [`FilmSolution`] is a plain summary; the profiles are read from the
-//! solver ([`LineSolver::pressure`] …) or copied out with [`LineSolver::profiles`].
+//! finer-film fallback solver); a solve allocates nothing. [`FilmSolution`] is a plain
+//! summary; the profiles are read from the solver ([`LineSolver::pressure`] …) or copied out
+//! with [`LineSolver::profiles`].
 
 use super::closed_form::{groups, hertz, moes_h_c};
 use super::contact::LineContact;
 use super::coupling::Coupling;
-use super::deformation;
+use super::grid::{interpolate, locate, parabolic_max, parabolic_min, Grid};
 use super::ladder;
 use super::lubricant::Lubricant;
-use super::rheology::{Column, Law};
-use super::thermal::{HeatBudget, NodeState, SweepContact, SweepFields, Thermal};
+use super::reynolds::{Frame, Reynolds, SavedPressures};
+use super::rheology::Column;
+use super::thermal::{HeatBudget, NodeState, SweepFields, SweepInput, Thermal};
 use super::TehlError;
 use crate::config::{OilStiffness, Rheology, TehlConfig};
 use serde::Serialize;
-use std::f64::consts::FRAC_PI_2;
 
 /// Newton step at which the start without the limiting shear stress is taken as converged
 /// ([`LineSolver::unlimited_start`]).
@@ -127,45 +127,6 @@ pub struct FilmProfiles {
     pub tau_mid_pa: Vec<f64>,
 }
 
-/// Scales of the current contact.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Scales {
-    pub a: f64,
-    pub p_h: f64,
-    /// a²/R, m.
-    pub hs: f64,
-    pub u1: f64,
-    pub u2: f64,
-    pub u_e: f64,
-    /// ρ0 u_e a²/R, kg/(m s).
-    pub qs: f64,
-    /// Grid spacing in X.
-    pub dx: f64,
-    /// Reference film thickness H (Moes' h_c) for scaling.
-    pub h_ref: f64,
-    pub law: Law,
-}
-
-impl Scales {
-    /// Grid spacing in x, m.
-    pub fn dx_m(&self) -> f64 {
-        self.a * self.dx
-    }
-
-    /// The surfaces and the shear law as the energy sweep takes them.
-    pub fn sweep_contact(&self) -> SweepContact {
-        SweepContact {
-            law: self.law,
-            u1: self.u1,
-            u2: self.u2,
-            a_m: self.a,
-        }
-    }
-}
-
-/// A warm start keeps the previous domain if its ends are within this factor of the needed ones.
-const DOMAIN_KEEP: f64 = 1.25;
-
 /// The previous converged solution, for warm starts.
 #[derive(Debug, Clone)]
 struct Warm {
@@ -178,68 +139,74 @@ struct Warm {
     thermal: bool,
 }
 
+/// The temperature side of the solver: the field T(X_i, ζ_k), the flow the energy sweep
+/// takes at the nodes, the sweep's work space, and what the outer temperature iteration
+/// keeps (`line_coupling.rs`, which changes it with this file).
+#[derive(Debug, Clone)]
+pub(super) struct Heat {
+    /// Temperatures `[node * layers + layer]`, K.
+    pub temp: Vec<f64>,
+    /// The flow at the nodes as the energy sweep takes it ([`LineSolver::node_fields`]).
+    pub nodes: SweepFields,
+    /// The energy equation's work space.
+    pub thermal: Thermal,
+    /// First station of the energy solve (the thermal inlet).
+    pub first: usize,
+    /// Last largest temperature change of an update, K (0 isothermal).
+    pub last_change: f64,
+    /// The outer temperature iteration's buffers (`coupling.rs`).
+    pub outer: Coupling,
+    /// The pressures of the best temperature field so far.
+    pub best: SavedPressures,
+    /// The pressures an update started from.
+    pub entry: SavedPressures,
+}
+
+/// Newton iterations and the last Newton step of the thermal iteration under way.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct NewtonProgress {
+    /// Newton iterations so far.
+    pub iterations: usize,
+    /// The last Newton step.
+    pub step: f64,
+}
+
+/// The fallback solvers of a failed solve and where the last one ended (`continuation.rs`,
+/// which changes it with this file).
+#[derive(Debug, Clone)]
+pub(super) struct Fallbacks {
+    /// The same solver with `tehl.fallback_film_layers` layers (its own `fine` the next film
+    /// of the ladder up to `tehl.max_fallback_film_layers`, `ladder.rs`).
+    pub fine: Option<Box<LineSolver>>,
+    /// The same solver on `tehl.fallback_grid_nodes` nodes (grid continuation; none for
+    /// itself or when not coarser).
+    pub coarse: Option<Box<LineSolver>>,
+    /// Whether the last converged solve was the fine solver's.
+    pub on_fine: bool,
+    /// Temperature updates the current attempt may take.
+    pub update_budget: usize,
+    /// Temperature updates the last thermal iteration took (0: it failed before any).
+    pub last_updates: usize,
+}
+
 /// The line-contact solver: settings and every work buffer, reused across solves.
 #[derive(Debug, Clone)]
 pub struct LineSolver {
-    pub(super) n: usize,
-    pub(super) nz: usize,
-    pub(super) second_order: bool,
-    pub(super) max_step_p: f64,
-    pub(super) cfg: TehlConfig,
-    pub(super) unit_kernel: Vec<f64>,
-    pub(super) kernel: Vec<f64>,
-    pub(super) x: Vec<f64>,
-    pub(super) p: Vec<f64>,
-    pub(super) h: Vec<f64>,
-    pub(super) h0: f64,
-    pub(super) p_save: Vec<f64>,
-    pub(super) q0: Vec<f64>,
-    pub(super) q0_p: Vec<f64>,
-    pub(super) q0_h: Vec<f64>,
-    pub(super) qp: Vec<f64>,
-    pub(super) qp_l: Vec<f64>,
-    pub(super) qp_r: Vec<f64>,
-    pub(super) qp_hl: Vec<f64>,
-    pub(super) qp_hr: Vec<f64>,
-    pub(super) fres: Vec<f64>,
-    pub(super) jac: Vec<f64>,
-    pub(super) rhs: Vec<f64>,
-    pub(super) piv: Vec<usize>,
-    pub(super) col: Column,
-    pub(super) temp: Vec<f64>,
-    pub(super) p_best: Vec<f64>,
-    pub(super) h0_best: f64,
-    pub(super) thermal_first: usize,
-    pub(super) p_entry: Vec<f64>,
-    pub(super) nodes: SweepFields,
-    pub(super) thermal: Thermal,
-    pub(super) sc: Scales,
-    pub(super) load_residual: f64,
-    pub(super) residual_p: f64,
-    pub(super) last_step: f64,
-    pub(super) last_dt: f64,
-    /// The outer temperature iteration's buffers (`coupling.rs`).
-    pub(super) outer: Coupling,
-    /// Newton iterations and the last Newton step of the solve under way (thermal iteration).
-    pub(super) newton_it: usize,
-    pub(super) newton_step: f64,
-    pub(super) phi: Vec<f64>,
-    pub(super) wa: Vec<f64>,
-    pub(super) wb: Vec<f64>,
-    pub(super) contact: LineContact,
+    cfg: TehlConfig,
+    /// The contact, its scales and grid.
+    pub(super) grid: Grid,
+    /// The pressures, the film and the Newton iteration.
+    pub(super) reynolds: Reynolds,
+    /// The across-film column the Reynolds fluxes and the node fields are solved with (one,
+    /// in the order of the solve: it starts each wall-stress search from the last).
+    col: Column,
+    /// The temperatures and the energy sweep.
+    pub(super) heat: Heat,
+    /// The thermal iteration's Newton count.
+    pub(super) newton: NewtonProgress,
     warm: Warm,
-    /// The same solver with `tehl.fallback_film_layers` layers (its own `fine` the next film
-    /// of the ladder up to `tehl.max_fallback_film_layers`, `continuation.rs`).
-    pub(super) fine: Option<Box<LineSolver>>,
-    /// The same solver on `tehl.fallback_grid_nodes` nodes (grid continuation; none for
-    /// itself or when not coarser).
-    pub(super) coarse: Option<Box<LineSolver>>,
-    /// Whether the last converged solve was the fine solver's.
-    pub(super) on_fine: bool,
-    /// Temperature updates the current attempt may take.
-    pub(super) update_budget: usize,
-    /// Temperature updates the last thermal iteration took (0: it failed before any).
-    pub(super) last_updates: usize,
+    /// The fallback solvers.
+    pub(super) fallbacks: Fallbacks,
 }
 
 impl LineSolver {
@@ -265,65 +232,23 @@ impl LineSolver {
             });
         let z = |len: usize| vec![0.0; len];
         LineSolver {
-            n,
-            nz,
-            second_order: settings.wedge_order >= 2,
-            max_step_p: settings.max_step_p,
             cfg: settings.clone(),
-            unit_kernel: deformation::unit_log_coefficients(n),
-            kernel: z(n),
-            x: z(n),
-            p: z(n),
-            h: z(n),
-            h0: 0.0,
-            p_save: z(n),
-            q0: z(n),
-            q0_p: z(n),
-            q0_h: z(n),
-            qp: z(n),
-            qp_l: z(n),
-            qp_r: z(n),
-            qp_hl: z(n),
-            qp_hr: z(n),
-            fres: z(n),
-            jac: z((n - 1) * (n - 1)),
-            rhs: z(n - 1),
-            piv: vec![0; n - 1],
+            grid: Grid::new(n, nz),
+            reynolds: Reynolds::new(n, settings.wedge_order >= 2, settings.max_step_p),
             col: Column::new(nz),
-            temp: z(n * nz),
-            p_best: z(n),
-            h0_best: 0.0,
-            thermal_first: 1,
-            p_entry: z(n),
-            nodes: SweepFields::new(n, nz),
-            thermal: Thermal::new(n, nz),
-            sc: Scales {
-                a: 1.0,
-                p_h: 1.0,
-                hs: 1.0,
-                u1: 0.0,
-                u2: 0.0,
-                u_e: 1.0,
-                qs: 1.0,
-                dx: 1.0,
-                h_ref: 1.0,
-                law: Law::Newtonian,
+            heat: Heat {
+                temp: z(n * nz),
+                nodes: SweepFields::new(n, nz),
+                thermal: Thermal::new(n, nz),
+                first: 1,
+                last_change: 0.0,
+                outer: Coupling::new(n * nz, settings.anderson_depth),
+                best: SavedPressures::new(n),
+                entry: SavedPressures::new(n),
             },
-            load_residual: 0.0,
-            residual_p: 0.0,
-            last_step: 0.0,
-            last_dt: 0.0,
-            outer: Coupling::new(n * nz, settings.anderson_depth),
-            newton_it: 0,
-            newton_step: 0.0,
-            phi: z(n),
-            wa: z(n),
-            wb: z(n),
-            contact: LineContact {
-                load_n_per_m: 0.0,
-                radius_m: 0.0,
-                u_e: 0.0,
-                u_s: 0.0,
+            newton: NewtonProgress {
+                iterations: 0,
+                step: 0.0,
             },
             warm: Warm {
                 valid: false,
@@ -334,11 +259,13 @@ impl LineSolver {
                 h_ref: 1.0,
                 thermal: false,
             },
-            fine,
-            coarse,
-            on_fine: false,
-            update_budget: settings.max_thermal_updates,
-            last_updates: 0,
+            fallbacks: Fallbacks {
+                fine,
+                coarse,
+                on_fine: false,
+                update_budget: settings.max_thermal_updates,
+                last_updates: 0,
+            },
         }
     }
 
@@ -381,7 +308,7 @@ impl LineSolver {
         warm: bool,
     ) -> Result<FilmSolution, TehlError> {
         if !(warm && self.warm.valid) {
-            self.prepare(c, lub)?;
+            self.prepare(c, lub, None)?;
             self.hertz_start(lub);
             self.unlimited_start(lub);
             return self.run(lub, thermal);
@@ -389,8 +316,9 @@ impl LineSolver {
         // a thermal film at high speed depends on the inlet length by up to 2 %: a thermal
         // solve takes its own domain (the warm fields interpolated onto it), so the result does
         // not depend on the path that led to it
-        let keep = (!thermal).then(|| (self.warm.x[0], self.warm.x[self.n - 1]));
-        self.prepare_domain(c, lub, keep)?;
+        let n = self.grid.n();
+        let keep = (!thermal).then(|| (self.warm.x[0], self.warm.x[n - 1]));
+        self.prepare(c, lub, keep)?;
         self.warm_start(lub, thermal);
         self.run(lub, thermal)
     }
@@ -446,16 +374,10 @@ impl LineSolver {
         Ok((base, k))
     }
 
-    /// Validate the contact, set the scales and the grid.
-    fn prepare(&mut self, c: &LineContact, lub: &Lubricant) -> Result<(), TehlError> {
-        self.prepare_domain(c, lub, None)
-    }
-
-    /// As [`LineSolver::prepare`]; a previous domain `keep` (in X) is kept when each of its
-    /// ends is within a factor [`DOMAIN_KEEP`] of the one this contact needs (the film-length
-    /// rule is a resolution choice, not a sharp bound), so a warm start for a neighbouring
-    /// contact needs no interpolation.
-    fn prepare_domain(
+    /// Validate the contact; set the scales and the grid from its Hertz contact and Moes'
+    /// film (keeping the previous domain `keep` when it fits, [`Grid::prepare`]); the energy
+    /// solved from the second node on.
+    fn prepare(
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
@@ -465,105 +387,47 @@ impl LineSolver {
         let hz = hertz(c.load_n_per_m, c.radius_m, lub.e_reduced_pa);
         let gr = groups(c, lub.eta0_pa_s, lub.alpha_star(), lub.e_reduced_pa);
         let h_ref = std::f64::consts::PI * moes_h_c(gr.m, gr.l) / (8.0 * gr.m);
-        let len = (2.0 * h_ref).sqrt();
-        let mut x_in = -(self
-            .cfg
-            .inlet_half_widths
-            .max(1.0 + self.cfg.inlet_film_lengths * len));
-        let mut x_out = self
-            .cfg
-            .outlet_half_widths
-            .max(1.0 + self.cfg.outlet_film_lengths * len);
-        if let Some((k_in, k_out)) = keep {
-            let fits = |k: f64, need: f64| {
-                let r = k.abs() / need.abs();
-                (1.0 / DOMAIN_KEEP..=DOMAIN_KEEP).contains(&r)
-            };
-            if fits(k_in, x_in) && fits(k_out, x_out) {
-                (x_in, x_out) = (k_in, k_out);
-            }
-        }
-        let dx = (x_out - x_in) / (self.n - 1) as f64;
-        for i in 0..self.n {
-            self.x[i] = x_in + i as f64 * dx;
-        }
-        deformation::scale_coefficients(&self.unit_kernel, dx, &mut self.kernel);
-        self.thermal_first = 1;
-        let hs = hz.a_m * hz.a_m / c.radius_m;
-        self.sc = Scales {
-            a: hz.a_m,
-            p_h: hz.p_h_pa,
-            hs,
-            u1: c.u1(),
-            u2: c.u2(),
-            u_e: c.u_e,
-            qs: lub.rho0 * c.u_e * hs,
-            dx,
-            h_ref,
-            law: Law::of(lub),
-        };
-        self.contact = *c;
+        self.grid.prepare(c, lub, &self.cfg, &hz, h_ref, keep);
+        self.heat.first = 1;
         Ok(())
     }
 
     /// Hertz pressure (normalised to the discrete load) and H0 at Moes' film thickness.
     fn hertz_start(&mut self, lub: &Lubricant) {
-        for i in 0..self.n {
-            self.p[i] = (1.0 - self.x[i] * self.x[i]).max(0.0).sqrt();
-        }
-        self.normalise_load();
-        self.temp.fill(lub.t0_k);
-        self.set_gap(self.sc.h_ref);
+        let x = self.grid.x();
+        self.reynolds
+            .start(&self.grid, |i| (1.0 - x[i] * x[i]).max(0.0).sqrt());
+        self.heat.temp.fill(lub.t0_k);
+        self.reynolds.set_gap(&self.grid, self.grid.sc().h_ref);
     }
 
     /// The previous solution interpolated in X; H0 puts the central film at the previous one
     /// scaled by the ratio of the Moes estimates.
     fn warm_start(&mut self, lub: &Lubricant, thermal: bool) {
-        let nz = self.nz;
-        for i in 0..self.n {
-            let (j, f) = locate(&self.warm.x, self.x[i]);
-            self.p[i] = match j {
-                Some(j) => (1.0 - f) * self.warm.p[j] + f * self.warm.p[j + 1],
-                None => 0.0,
-            };
+        let (n, nz) = (self.grid.n(), self.grid.nz());
+        let (x, warm, temp) = (self.grid.x(), &self.warm, &mut self.heat.temp);
+        for i in 0..n {
+            let (j, f) = locate(&warm.x, x[i]);
             for k in 0..nz {
-                self.temp[i * nz + k] = match (j, thermal && self.warm.thermal) {
+                temp[i * nz + k] = match (j, thermal && warm.thermal) {
                     (Some(j), true) => {
-                        (1.0 - f) * self.warm.t[j * nz + k] + f * self.warm.t[(j + 1) * nz + k]
+                        (1.0 - f) * warm.t[j * nz + k] + f * warm.t[(j + 1) * nz + k]
                     }
                     _ => lub.t0_k,
                 };
             }
         }
-        self.p[0] = 0.0;
-        self.p[self.n - 1] = 0.0;
-        self.normalise_load();
-        self.h0 = 0.0;
-        self.film();
-        let h_center = interpolate(&self.x, &self.h, 0.0);
-        self.h0 = self.warm.h_c * self.sc.h_ref / self.warm.h_ref - h_center;
-    }
-
-    /// Scale P so that ΔX Σ P = π/2.
-    fn normalise_load(&mut self) {
-        let s: f64 = self.p.iter().sum::<f64>() * self.sc.dx;
-        if s > 0.0 {
-            let f = FRAC_PI_2 / s;
-            self.p.iter_mut().for_each(|v| *v *= f);
-        }
-    }
-
-    /// Choose H0 so that the smallest gap inside |X| ≤ 1 is `h_target`.
-    fn set_gap(&mut self, h_target: f64) {
-        self.h0 = 0.0;
-        self.film();
-        let mut lo = f64::INFINITY;
-        for i in 0..self.n {
-            if self.x[i].abs() <= 1.0 {
-                lo = lo.min(self.h[i]);
+        self.reynolds.start(&self.grid, |i| {
+            if i == 0 || i == n - 1 {
+                return 0.0;
             }
-        }
-        self.h0 = h_target - lo;
+            match locate(&warm.x, x[i]) {
+                (Some(j), f) => (1.0 - f) * warm.p[j] + f * warm.p[j + 1],
+                (None, _) => 0.0,
+            }
+        });
+        let h_c = self.warm.h_c * self.grid.sc().h_ref / self.warm.h_ref;
+        self.reynolds.set_central_gap(&self.grid, h_c);
     }
 
     /// With a limiting shear stress, the start is the isothermal film of the same lubricant
@@ -604,6 +468,13 @@ impl LineSolver {
         self.thermal_iteration(lub, it, step)
     }
 
+    /// Film, fluxes and residuals of the current pressures at the temperatures (`thermal`)
+    /// or T0; the merit, None when the film is not positive everywhere.
+    pub(super) fn evaluate(&mut self, lub: &Lubricant, thermal: bool) -> Option<f64> {
+        let f = frame(&self.grid, lub, &self.heat, thermal);
+        self.reynolds.evaluate(&f, &mut self.col)
+    }
+
     /// Newton iterations until the step is below `tol`, counting in `it` against
     /// `max_iterations`; returns the last step.
     pub(super) fn newton_loop(
@@ -619,8 +490,11 @@ impl LineSolver {
                 return Err(self.not_converged(*it));
             }
             *it += 1;
-            let step = self.newton_direction(*it)?;
-            *merit = self.line_search(lub, thermal, *merit, *it)?;
+            let direction = self.reynolds.newton_direction(&self.grid);
+            let step = direction.map_err(|what| self.breakdown(*it, what))?;
+            let f = frame(&self.grid, lub, &self.heat, thermal);
+            let searched = self.reynolds.line_search(&f, &mut self.col, *merit);
+            *merit = searched.map_err(|what| self.breakdown(*it, what))?;
             if step < tol {
                 return Ok(step);
             }
@@ -628,24 +502,26 @@ impl LineSolver {
     }
 
     pub(super) fn not_converged(&self, iterations: usize) -> TehlError {
+        let c = self.grid.contact();
         TehlError::NotConverged {
             iterations,
-            residual_p: self.residual_p,
-            residual_load: self.load_residual,
-            step_p: self.last_step,
+            residual_p: self.reynolds.residual_p(),
+            residual_load: self.reynolds.load_residual(),
+            step_p: self.reynolds.last_step(),
             tolerance_p: self.cfg.tolerance_p,
-            residual_t_k: self.last_dt,
-            w_n_per_m: self.contact.load_n_per_m,
-            radius_m: self.contact.radius_m,
+            residual_t_k: self.heat.last_change,
+            w_n_per_m: c.load_n_per_m,
+            radius_m: c.radius_m,
         }
     }
 
     pub(super) fn breakdown(&self, iteration: usize, what: &'static str) -> TehlError {
+        let c = self.grid.contact();
         TehlError::Breakdown {
             iteration,
             what,
-            w_n_per_m: self.contact.load_n_per_m,
-            radius_m: self.contact.radius_m,
+            w_n_per_m: c.load_n_per_m,
+            radius_m: c.radius_m,
         }
     }
 
@@ -655,23 +531,38 @@ impl LineSolver {
     /// difference across the outlet pressure spike would imply a Poiseuille flux several
     /// times the real one.
     pub(super) fn node_fields(&mut self, lub: &Lubricant, thermal: bool) {
-        let (sc, nz, n) = (self.sc, self.nz, self.n);
+        let (sc, nz, n) = (self.grid.sc(), self.grid.nz(), self.grid.n());
         let contact = sc.sweep_contact();
         let gfac = sc.p_h / (sc.a * sc.dx);
+        let (p, h, qp) = (
+            self.reynolds.p(),
+            self.reynolds.h(),
+            self.reynolds.face_fluxes(),
+        );
         for i in 0..n {
             let (l, r) = (i.saturating_sub(1), (i + 1).min(n - 1));
             let (fl, fr) = (i.saturating_sub(1), i.min(n - 2));
             let state = NodeState {
-                p_pa: sc.p_h * self.p[i],
-                h_m: sc.hs * self.h[i],
-                g0_pa_per_m: gfac * (self.p[r] - self.p[l]) / (r - l) as f64,
-                qp_kg_per_m_s: 0.5 * sc.qs * (self.qp[fl] + self.qp[fr]),
+                p_pa: sc.p_h * p[i],
+                h_m: sc.hs * h[i],
+                g0_pa_per_m: gfac * (p[r] - p[l]) / (r - l) as f64,
+                qp_kg_per_m_s: 0.5 * sc.qs * (qp[fl] + qp[fr]),
             };
-            let temps = thermal.then(|| &self.temp[i * nz..(i + 1) * nz]);
-            self.nodes
+            let temps = thermal.then(|| &self.heat.temp[i * nz..(i + 1) * nz]);
+            self.heat
+                .nodes
                 .set_node(i, &mut self.col, lub, &contact, state, temps);
         }
-        self.nodes.cavitation_fill(&self.p);
+        self.heat.nodes.cavitation_fill(p);
+    }
+
+    /// G(T): the node fields at the current pressures and temperatures, then one sweep of
+    /// the energy equation into the temperatures.
+    pub(super) fn sweep_energy(&mut self, lub: &Lubricant) {
+        self.node_fields(lub, true);
+        let h = &mut self.heat;
+        let inp = sweep_input(&h.nodes, h.first, &self.grid, &self.cfg);
+        h.thermal.sweep(lub, &inp, &mut h.temp);
     }
 
     /// The summary of a converged solve; stores it for warm starts.
@@ -685,39 +576,41 @@ impl LineSolver {
         dt: f64,
     ) -> FilmSolution {
         self.node_fields(lub, thermal);
-        let (sc, n, nz) = (self.sc, self.n, self.nz);
+        let (sc, n, nz) = (self.grid.sc(), self.grid.n(), self.grid.nz());
         let heat = if thermal {
-            let contact = sc.sweep_contact();
-            let inp = (self.nodes).input(self.thermal_first, sc.dx_m(), &contact, &self.cfg);
-            self.thermal.budget(lub, &inp, &self.temp)
+            let h = &self.heat;
+            let inp = sweep_input(&h.nodes, h.first, &self.grid, &self.cfg);
+            h.thermal.budget(lub, &inp, &h.temp)
         } else {
             HeatBudget::default()
         };
-        let (h_min, x_min) = parabolic_min(&self.x, &self.h);
-        let h_c = interpolate(&self.x, &self.h, 0.0);
+        let (x, p, hh) = (self.grid.x(), self.reynolds.p(), self.reynolds.h());
+        let (temp, tau_mid) = (&self.heat.temp, self.heat.nodes.tau_mid());
+        let (h_min, x_min) = parabolic_min(x, hh);
+        let h_c = interpolate(x, hh, 0.0);
         let trap = |i: usize| if i == 0 || i == n - 1 { 0.5 } else { 1.0 } * sc.dx;
         let (mut stiff, mut traction, mut load) = (0.0, 0.0, 0.0);
         for i in 0..n {
-            stiff += trap(i) * self.p[i] / self.h[i];
-            traction += trap(i) * self.nodes.tau_mid()[i];
-            load += trap(i) * self.p[i];
+            stiff += trap(i) * p[i] / hh[i];
+            traction += trap(i) * tau_mid[i];
+            load += trap(i) * p[i];
         }
-        let w = self.contact.load_n_per_m;
+        let contact = self.grid.contact();
+        let w = contact.load_n_per_m;
         let mut dts = [0.0f64; 2];
         let mut dt_film = 0.0f64;
         for i in 0..n {
-            dts[0] = dts[0].max(self.temp[i * nz] - lub.t0_k);
-            dts[1] = dts[1].max(self.temp[i * nz + nz - 1] - lub.t0_k);
+            dts[0] = dts[0].max(temp[i * nz] - lub.t0_k);
+            dts[1] = dts[1].max(temp[i * nz + nz - 1] - lub.t0_k);
             for k in 0..nz {
-                dt_film = dt_film.max(self.temp[i * nz + k] - lub.t0_k);
+                dt_film = dt_film.max(temp[i * nz + k] - lub.t0_k);
             }
         }
-        self.store_warm(h_c, thermal);
         // both are parabolic refinements between nodes; the maximum is at least the centre
-        let p_center = interpolate(&self.x, &self.p, 0.0);
-        let p_max = parabolic_max(&self.x, &self.p).0.max(p_center);
-        FilmSolution {
-            contact: self.contact,
+        let p_center = interpolate(x, p, 0.0);
+        let p_max = parabolic_max(x, p).0.max(p_center);
+        let solution = FilmSolution {
+            contact,
             thermal,
             rheology: lub.rheology,
             p_max_pa: sc.p_h * p_max,
@@ -735,24 +628,26 @@ impl LineSolver {
             load_integral_n_per_m: load * sc.p_h * sc.a,
             iterations,
             thermal_updates: updates,
-            residual_p: self.residual_p,
-            residual_load: self.load_residual,
+            residual_p: self.reynolds.residual_p(),
+            residual_load: self.reynolds.load_residual(),
             step_p: step,
             residual_t_k: dt,
             converged: true,
             continuation_steps: 0,
-            domain_half_widths: [self.x[0], self.x[n - 1]],
+            domain_half_widths: [x[0], x[n - 1]],
             nodes: [n, nz],
             heat,
-        }
+        };
+        self.store_warm(h_c, thermal);
+        solution
     }
 
     fn store_warm(&mut self, h_c: f64, thermal: bool) {
-        self.warm.x.copy_from_slice(&self.x);
-        self.warm.p.copy_from_slice(&self.p);
-        self.warm.t.copy_from_slice(&self.temp);
+        self.warm.x.copy_from_slice(self.grid.x());
+        self.warm.p.copy_from_slice(self.reynolds.p());
+        self.warm.t.copy_from_slice(&self.heat.temp);
         self.warm.h_c = h_c;
-        self.warm.h_ref = self.sc.h_ref;
+        self.warm.h_ref = self.grid.sc().h_ref;
         self.warm.thermal = thermal;
         self.warm.valid = true;
     }
@@ -761,25 +656,26 @@ impl LineSolver {
     /// warm start: pressures and temperatures interpolated onto this solver's node and layer
     /// counts over `src`'s domain (allocates nothing).
     pub(super) fn warm_from(&mut self, src: &LineSolver) {
-        let (n, nz, sn, snz) = (self.n, self.nz, src.n, src.nz);
-        let (x0, x1) = (src.x[0], src.x[sn - 1]);
+        let (n, nz) = (self.grid.n(), self.grid.nz());
+        let (sn, snz) = (src.grid.n(), src.grid.nz());
+        let (sx, sp, st) = (src.grid.x(), src.reynolds.p(), &src.heat.temp);
+        let (x0, x1) = (sx[0], sx[sn - 1]);
         for i in 0..n {
             let x = x0 + (x1 - x0) * i as f64 / (n - 1) as f64;
             self.warm.x[i] = x;
-            let (j, f) = match locate(&src.x, x) {
+            let (j, f) = match locate(sx, x) {
                 (Some(j), f) => (j, f),
                 (None, _) => (
                     if x <= x0 { 0 } else { sn - 2 },
                     if x <= x0 { 0.0 } else { 1.0 },
                 ),
             };
-            self.warm.p[i] = (1.0 - f) * src.p[j] + f * src.p[j + 1];
+            self.warm.p[i] = (1.0 - f) * sp[j] + f * sp[j + 1];
             for k in 0..nz {
                 let zk = k as f64 * (snz - 1) as f64 / (nz - 1) as f64;
                 let m = (zk.floor() as usize).min(snz - 2);
                 let g = zk - m as f64;
-                let at =
-                    |jj: usize| (1.0 - g) * src.temp[jj * snz + m] + g * src.temp[jj * snz + m + 1];
+                let at = |jj: usize| (1.0 - g) * st[jj * snz + m] + g * st[jj * snz + m + 1];
                 self.warm.t[i * nz + k] = (1.0 - f) * at(j) + f * at(j + 1);
             }
         }
@@ -791,36 +687,32 @@ impl LineSolver {
 
     /// Grid X = x/a of the last solve.
     pub fn grid(&self) -> &[f64] {
-        let s = self.current();
-        &s.x
+        self.current().grid.x()
     }
 
     /// P = p/p_H of the last solve.
     pub fn pressure(&self) -> &[f64] {
-        let s = self.current();
-        &s.p
+        self.current().reynolds.p()
     }
 
     /// H = h R/a² of the last solve.
     pub fn film_thickness(&self) -> &[f64] {
-        let s = self.current();
-        &s.h
+        self.current().reynolds.h()
     }
 
     /// Temperature field of the last solve, `[node * layers + layer]`, K.
     pub fn temperature(&self) -> &[f64] {
-        let s = self.current();
-        &s.temp
+        &self.current().heat.temp
     }
 
     /// Layers across the film.
     pub fn layers(&self) -> usize {
-        self.current().nz
+        self.current().grid.nz()
     }
 
     /// The solver that holds the last solution: this one or one of its finer-film fallbacks.
     pub(super) fn current(&self) -> &LineSolver {
-        match (&self.fine, self.on_fine) {
+        match (&self.fallbacks.fine, self.fallbacks.on_fine) {
             (Some(f), true) => f.current(),
             _ => self,
         }
@@ -829,16 +721,17 @@ impl LineSolver {
     /// Copies of the last solve's profiles in SI units (allocates).
     pub fn profiles(&self) -> FilmProfiles {
         let s = self.current();
-        let (sc, nz) = (s.sc, s.nz);
+        let (sc, n, nz) = (s.grid.sc(), s.grid.n(), s.grid.nz());
+        let temp = &s.heat.temp;
         FilmProfiles {
-            x_m: s.x.iter().map(|v| v * sc.a).collect(),
-            p_pa: s.p.iter().map(|v| v * sc.p_h).collect(),
-            h_m: s.h.iter().map(|v| v * sc.hs).collect(),
-            t_surface1_k: (0..s.n).map(|i| s.temp[i * nz]).collect(),
-            t_surface2_k: (0..s.n).map(|i| s.temp[i * nz + nz - 1]).collect(),
+            x_m: s.grid.x().iter().map(|v| v * sc.a).collect(),
+            p_pa: s.reynolds.p().iter().map(|v| v * sc.p_h).collect(),
+            h_m: s.reynolds.h().iter().map(|v| v * sc.hs).collect(),
+            t_surface1_k: (0..n).map(|i| temp[i * nz]).collect(),
+            t_surface2_k: (0..n).map(|i| temp[i * nz + nz - 1]).collect(),
             zeta: (0..nz).map(|k| s.col.zeta(k)).collect(),
-            t_field_k: s.temp.clone(),
-            tau_mid_pa: s.nodes.tau_mid().to_vec(),
+            t_field_k: temp.clone(),
+            tau_mid_pa: s.heat.nodes.tau_mid().to_vec(),
         }
     }
 }
@@ -871,56 +764,24 @@ fn check_input(c: &LineContact) -> Result<(), TehlError> {
     Ok(())
 }
 
-/// Index j and fraction f with xs[j] ≤ x ≤ xs[j+1] on a uniform grid; None outside.
-fn locate(xs: &[f64], x: f64) -> (Option<usize>, f64) {
-    let n = xs.len();
-    let dx = (xs[n - 1] - xs[0]) / (n - 1) as f64;
-    let s = (x - xs[0]) / dx;
-    if !(0.0..=(n - 1) as f64).contains(&s) {
-        return (None, 0.0);
+/// The Reynolds system's frame: `grid`, `lub` and the temperatures of `heat` when `thermal`
+/// (else T0).
+fn frame<'a>(grid: &'a Grid, lub: &'a Lubricant, heat: &'a Heat, thermal: bool) -> Frame<'a> {
+    Frame {
+        grid,
+        lub,
+        temps: thermal.then_some(&heat.temp[..]),
     }
-    let j = (s.floor() as usize).min(n - 2);
-    (Some(j), s - j as f64)
 }
 
-/// Quadratic interpolation of ys at x through the three nodes nearest x.
-fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    let n = xs.len();
-    let dx = (xs[n - 1] - xs[0]) / (n - 1) as f64;
-    let c = (((x - xs[0]) / dx).round() as usize).clamp(1, n - 2);
-    let t = (x - xs[c]) / dx;
-    let (a, b, d) = (ys[c - 1], ys[c], ys[c + 1]);
-    b + 0.5 * t * (d - a) + 0.5 * t * t * (d - 2.0 * b + a)
-}
-
-/// Minimum of ys refined by the parabola through the smallest node and its neighbours:
-/// (value, position).
-fn parabolic_min(xs: &[f64], ys: &[f64]) -> (f64, f64) {
-    let c = (0..ys.len()).fold(0, |b, i| if ys[i] < ys[b] { i } else { b });
-    parabolic_extremum(xs, ys, c)
-}
-
-/// Maximum of ys refined the same way: (value, position).
-fn parabolic_max(xs: &[f64], ys: &[f64]) -> (f64, f64) {
-    let c = (0..ys.len()).fold(0, |b, i| if ys[i] > ys[b] { i } else { b });
-    parabolic_extremum(xs, ys, c)
-}
-
-/// The extremum of the parabola through nodes c − 1, c, c + 1 (the node value at the ends or
-/// where the parabola does not turn there).
-fn parabolic_extremum(xs: &[f64], ys: &[f64], c: usize) -> (f64, f64) {
-    let n = ys.len();
-    if c == 0 || c == n - 1 {
-        return (ys[c], xs[c]);
-    }
-    let (a, b, d) = (ys[c - 1], ys[c], ys[c + 1]);
-    let curv = a - 2.0 * b + d;
-    let t = 0.5 * (a - d) / curv;
-    if curv == 0.0 || t.abs() > 0.5 {
-        return (b, xs[c]);
-    }
-    (
-        b - 0.125 * (d - a) * (d - a) / curv,
-        xs[c] + t * (xs[c + 1] - xs[c]),
-    )
+/// The energy sweep's view of the node fields `nodes` of `grid`: energy solved from station
+/// `first` on, the surfaces as `cfg` says.
+fn sweep_input<'a>(
+    nodes: &'a SweepFields,
+    first: usize,
+    grid: &Grid,
+    cfg: &TehlConfig,
+) -> SweepInput<'a> {
+    let sc = grid.sc();
+    nodes.input(first, sc.dx_m(), &sc.sweep_contact(), cfg)
 }

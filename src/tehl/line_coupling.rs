@@ -6,7 +6,7 @@
 
 use super::coupling::{self, CoupledFilm, Coupling, CouplingParams, Progress};
 use super::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
-use super::line::{FilmSolution, LineSolver};
+use super::line::{FilmSolution, LineSolver, NewtonProgress};
 use super::lubricant::Lubricant;
 use super::thermal::HeatBudget;
 use super::TehlError;
@@ -20,18 +20,21 @@ impl LineSolver {
         it: usize,
         step: f64,
     ) -> Result<FilmSolution, TehlError> {
-        let cfg = &self.cfg;
+        let cfg = self.settings();
         let prm = CouplingParams {
             relaxation: cfg.thermal_relaxation,
             min_relaxation: MIN_RELAXATION,
             tolerance_t_k: cfg.tolerance_t_k,
             max_temperature_k: cfg.max_temperature_k,
-            budget: self.update_budget,
+            budget: self.fallbacks.update_budget,
             stall_updates: cfg.thermal_stall_updates,
             heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
         };
         let converged = step < cfg.tolerance_p;
-        (self.newton_it, self.newton_step) = (it, step);
+        self.newton = NewtonProgress {
+            iterations: it,
+            step,
+        };
         coupling::iterate(self, lub, &prm, converged)
     }
 
@@ -39,22 +42,21 @@ impl LineSolver {
     /// went too far for the pressures to follow), restore the pressures, halve the
     /// temperature update and retry, up to three times. Returns the last Newton step.
     fn pressure_at_new_temperature(&mut self, lub: &Lubricant, tol: f64) -> Result<f64, TehlError> {
-        self.p_entry.copy_from_slice(&self.p);
-        let h0_entry = self.h0;
+        self.reynolds.save(&mut self.heat.entry);
         let mut attempt = 0;
         loop {
-            let mut it = self.newton_it;
+            let mut it = self.newton.iterations;
             let outcome = match self.evaluate(lub, true) {
                 Some(mut merit) => self.newton_loop(lub, true, &mut it, &mut merit, tol),
                 None => Err(self.breakdown(it, "film not positive after temperature update")),
             };
-            self.newton_it = it;
+            self.newton.iterations = it;
             match outcome {
                 Err(TehlError::Breakdown { .. }) if attempt < 3 => {
                     attempt += 1;
-                    self.p.copy_from_slice(&self.p_entry);
-                    self.h0 = h0_entry;
-                    self.outer.halve_update(&mut self.temp);
+                    self.reynolds.restore(&self.heat.entry);
+                    let heat = &mut self.heat;
+                    heat.outer.halve_update(&mut heat.temp);
                 }
                 other => return other,
             }
@@ -67,51 +69,46 @@ impl CoupledFilm for LineSolver {
     type Error = TehlError;
 
     fn parts(&mut self) -> (&mut Coupling, &mut [f64]) {
-        (&mut self.outer, &mut self.temp)
+        (&mut self.heat.outer, &mut self.heat.temp)
     }
 
     fn begin_update(&mut self, done: usize) {
-        self.last_updates = done;
+        self.fallbacks.last_updates = done;
     }
 
     /// G(T): one sweep of the energy equation at the current pressures (into `temp`).
     fn energy_sweep(&mut self, lub: &Lubricant) -> f64 {
-        self.node_fields(lub, true);
-        let contact = self.sc.sweep_contact();
-        let inp = (self.nodes).input(self.thermal_first, self.sc.dx_m(), &contact, &self.cfg);
-        self.thermal.sweep(lub, &inp, &mut self.temp);
-        let change = self
-            .temp
-            .iter()
-            .zip(self.outer.entry())
+        self.sweep_energy(lub);
+        let heat = &mut self.heat;
+        let change = (heat.temp.iter())
+            .zip(heat.outer.entry())
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        self.last_dt = change;
+        heat.last_change = change;
         change
     }
 
     fn worst_station_residual_k(&self) -> f64 {
-        self.thermal.worst_station_residual_k()
+        self.heat.thermal.worst_station_residual_k()
     }
 
     fn save_pressures(&mut self) {
-        self.p_best.copy_from_slice(&self.p);
-        self.h0_best = self.h0;
+        self.reynolds.save(&mut self.heat.best);
     }
 
     /// Back to the best field's pressures (and the film and fluxes they give).
     fn restore_pressures(&mut self, lub: &Lubricant) -> bool {
-        self.p.copy_from_slice(&self.p_best);
-        self.h0 = self.h0_best;
+        self.reynolds.restore(&self.heat.best);
         self.evaluate(lub, true);
-        self.newton_step = 0.0;
-        self.newton_step < self.cfg.tolerance_p
+        self.newton.step = 0.0;
+        self.newton.step < self.settings().tolerance_p
     }
 
     fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, TehlError> {
-        let tol = self.cfg.tolerance_p.max(1e-4 * change.min(1.0));
-        self.last_step = self.pressure_at_new_temperature(lub, tol)?;
-        self.newton_step = self.last_step;
-        Ok(self.newton_step < self.cfg.tolerance_p)
+        let tol_p = self.settings().tolerance_p;
+        let tol = tol_p.max(1e-4 * change.min(1.0));
+        // (the step Newton returns is the one Reynolds keeps as its last)
+        self.newton.step = self.pressure_at_new_temperature(lub, tol)?;
+        Ok(self.newton.step < tol_p)
     }
 
     fn restartable(e: &TehlError) -> bool {
@@ -127,12 +124,13 @@ impl CoupledFilm for LineSolver {
         updates: usize,
         change: f64,
     ) -> (FilmSolution, HeatBudget) {
-        let (it, step) = (self.newton_it, self.newton_step);
-        let sol = self.finish(lub, true, it, updates, step, change);
+        let NewtonProgress { iterations, step } = self.newton;
+        let sol = self.finish(lub, true, iterations, updates, step, change);
         (sol, sol.heat)
     }
 
     fn diverged(&self, p: &Progress, reason: &'static str) -> TehlError {
+        let c = self.grid.contact();
         TehlError::ThermalDiverged {
             updates: p.updates,
             reason,
@@ -140,45 +138,51 @@ impl CoupledFilm for LineSolver {
             best_change_k: p.best_change_k,
             best_update: p.best_update,
             max_temperature_k: p.max_temperature_k,
-            station_residual_k: self.thermal.worst_station_residual_k(),
-            layers: self.nz,
-            w_n_per_m: self.contact.load_n_per_m,
-            radius_m: self.contact.radius_m,
-            u_e: self.contact.u_e,
-            u_s: self.contact.u_s,
+            station_residual_k: self.heat.thermal.worst_station_residual_k(),
+            layers: self.grid.nz(),
+            w_n_per_m: c.load_n_per_m,
+            radius_m: c.radius_m,
+            u_e: c.u_e,
+            u_s: c.u_s,
         }
     }
 
     fn runaway(&self, _updates: usize, hottest: f64) -> TehlError {
+        let c = self.grid.contact();
         TehlError::ThermalRunaway {
-            iteration: self.newton_it,
+            iteration: self.newton.iterations,
             max_temperature_k: hottest,
-            limit_k: self.cfg.max_temperature_k,
-            w_n_per_m: self.contact.load_n_per_m,
-            radius_m: self.contact.radius_m,
+            limit_k: self.settings().max_temperature_k,
+            w_n_per_m: c.load_n_per_m,
+            radius_m: c.radius_m,
         }
     }
 
     /// Where the temperature changed most, the film there, the Newton iterations.
     fn trace(&self, update: usize, change: f64, hottest: f64) {
+        let heat = &self.heat;
         let (mut at, mut most) = (0, 0.0);
-        for (j, (a, b)) in self.temp.iter().zip(self.outer.entry()).enumerate() {
+        for (j, (a, b)) in heat.temp.iter().zip(heat.outer.entry()).enumerate() {
             if (a - b).abs() > most {
                 most = (a - b).abs();
                 at = j;
             }
         }
-        let (i, k) = (at / self.nz, at % self.nz);
-        let (it, step) = (self.newton_it, self.newton_step);
+        let nz = self.grid.nz();
+        let (i, k) = (at / nz, at % nz);
+        let NewtonProgress {
+            iterations: it,
+            step,
+        } = self.newton;
         eprintln!(
             "update {update}: change {change:.3e} K at node {i} (x/a {:.3}, layer {k}), \
              hottest {hottest:.1} K, Newton {it} (step {step:.2e}), P {:.3}, H {:.4}, h0 {:.4e}, \
              station residual {:.2e} K",
-            self.x[i],
-            self.p[i],
-            self.h[i],
-            self.h0,
-            self.thermal.worst_station_residual_k()
+            self.grid.x()[i],
+            self.reynolds.p()[i],
+            self.reynolds.h()[i],
+            self.reynolds.h0(),
+            heat.thermal.worst_station_residual_k()
         );
     }
 }

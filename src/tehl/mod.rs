@@ -11,7 +11,8 @@
 //! | `lubricant.rs` | Roelands–Houpert viscosity, Dowson–Higginson density, derivatives | §4 |
 //! | `rheology.rs` | Newtonian / Ree–Eyring flow across the film: τ1, u(z), flux, Yang–Wen integrals | §5 |
 //! | `deformation.rs` | exact log-kernel influence coefficients (piecewise-linear pressure) | §5 |
-//! | `reynolds.rs` | the discrete generalised Reynolds system, load balance, cavitation; its Jacobian | §5 |
+//! | `grid.rs` | the contact's scales and uniform grid, the domain rule, interpolation on it | §5 |
+//! | `reynolds.rs` | the discrete generalised Reynolds system, load balance, cavitation; its Jacobian; the pressure unknowns and the Newton step | §5 |
 //! | `dense.rs` | dense LU for the Newton steps | — |
 //! | `thermal.rs` | energy equation across the film (conservative finite volumes), Jaeger moving-source surface temperatures, heat budget | §5 |
 //! | `station.rs` | one station of the energy equation, solved implicitly with its dissipation | §5 |
@@ -72,6 +73,7 @@ mod coupling;
 mod dcfft;
 mod deformation;
 mod dense;
+mod grid;
 mod ladder;
 mod line;
 mod line_coupling;

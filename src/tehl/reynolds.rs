@@ -1,5 +1,7 @@
 //! The discrete generalised Reynolds system of a line contact (MODEL.md §5) and its exact
-//! Jacobian at frozen temperatures, as methods of [`LineSolver`].
+//! Jacobian at frozen temperatures: [`Reynolds`], the pressure unknowns (P, H0), the film
+//! they give and the Newton iteration's work space, private to this file; the grid, the
+//! across-film column and the temperatures come in a [`Frame`].
 //!
 //! Finite volumes on the uniform grid X_i: the mass flux through the face i+½ between nodes
 //! i and i+1 is split into a Couette part — the flux at zero pressure gradient, q0 = h m(p, T),
@@ -20,9 +22,9 @@
 
 use super::deformation;
 use super::dense::{lu_factor, lu_solve};
-use super::line::LineSolver;
+use super::grid::{interpolate, Grid};
 use super::lubricant::Lubricant;
-use super::TehlError;
+use super::rheology::Column;
 use std::f64::consts::FRAC_PI_2;
 
 /// Step halvings of the line search at most (down to 2^−13 of the capped Newton step).
@@ -61,37 +63,216 @@ fn log_mean(a: f64, b: f64) -> (f64, f64, f64) {
     (m, (1.0 - m / a) / l, (m / b - 1.0) / l)
 }
 
-impl LineSolver {
-    /// H = H0 + X²/2 + H_e(P) at every node; returns min H.
-    pub(super) fn film(&mut self) -> f64 {
-        deformation::deformation(&self.kernel, &self.p, &mut self.h);
-        let mut hmin = f64::INFINITY;
+/// What the Reynolds system reads and does not own: the grid and scales, the lubricant, and
+/// the temperature field `[node * layers + layer]` (None: isothermal at T0).
+#[derive(Clone, Copy)]
+pub(super) struct Frame<'a> {
+    /// The grid.
+    pub grid: &'a Grid,
+    /// The lubricant.
+    pub lub: &'a Lubricant,
+    /// The temperatures, K.
+    pub temps: Option<&'a [f64]>,
+}
+
+/// A copy of the pressures P and the gap H0 (the best field's, an update's entry).
+#[derive(Debug, Clone)]
+pub(super) struct SavedPressures {
+    p: Vec<f64>,
+    h0: f64,
+}
+
+impl SavedPressures {
+    /// Room for `n` nodes.
+    pub fn new(n: usize) -> Self {
+        SavedPressures {
+            p: vec![0.0; n],
+            h0: 0.0,
+        }
+    }
+}
+
+/// The unknowns P_i = p/p_H and H0, the film H they give, the fluxes, residuals and the
+/// dense Newton system. Allocates only in [`Reynolds::new`].
+#[derive(Debug, Clone)]
+pub(super) struct Reynolds {
+    n: usize,
+    second_order: bool,
+    max_step_p: f64,
+    p: Vec<f64>,
+    h: Vec<f64>,
+    h0: f64,
+    p_save: Vec<f64>,
+    q0: Vec<f64>,
+    q0_p: Vec<f64>,
+    q0_h: Vec<f64>,
+    qp: Vec<f64>,
+    qp_l: Vec<f64>,
+    qp_r: Vec<f64>,
+    qp_hl: Vec<f64>,
+    qp_hr: Vec<f64>,
+    fres: Vec<f64>,
+    jac: Vec<f64>,
+    rhs: Vec<f64>,
+    piv: Vec<usize>,
+    phi: Vec<f64>,
+    wa: Vec<f64>,
+    wb: Vec<f64>,
+    load_residual: f64,
+    residual_p: f64,
+    last_step: f64,
+}
+
+impl Reynolds {
+    /// The system on `n` nodes: second-order Couette upwinding when `second_order`, the
+    /// pressure step capped at `max_step_p`.
+    pub fn new(n: usize, second_order: bool, max_step_p: f64) -> Self {
+        let z = |len: usize| vec![0.0; len];
+        Reynolds {
+            n,
+            second_order,
+            max_step_p,
+            p: z(n),
+            h: z(n),
+            h0: 0.0,
+            p_save: z(n),
+            q0: z(n),
+            q0_p: z(n),
+            q0_h: z(n),
+            qp: z(n),
+            qp_l: z(n),
+            qp_r: z(n),
+            qp_hl: z(n),
+            qp_hr: z(n),
+            fres: z(n),
+            jac: z((n - 1) * (n - 1)),
+            rhs: z(n - 1),
+            piv: vec![0; n - 1],
+            phi: z(n),
+            wa: z(n),
+            wb: z(n),
+            load_residual: 0.0,
+            residual_p: 0.0,
+            last_step: 0.0,
+        }
+    }
+
+    /// P = p/p_H at the nodes.
+    pub fn p(&self) -> &[f64] {
+        &self.p
+    }
+
+    /// H = h R/a² at the nodes (of the last [`Reynolds::film`] or evaluation).
+    pub fn h(&self) -> &[f64] {
+        &self.h
+    }
+
+    /// The rigid-body gap H0.
+    pub fn h0(&self) -> f64 {
+        self.h0
+    }
+
+    /// Poiseuille fluxes q(g) − q(0) through the faces, scaled by ρ0 u_e a²/R.
+    pub fn face_fluxes(&self) -> &[f64] {
+        &self.qp
+    }
+
+    /// Largest scaled Reynolds / complementarity residual of the last evaluation.
+    pub fn residual_p(&self) -> f64 {
+        self.residual_p
+    }
+
+    /// Relative load residual of the last evaluation.
+    pub fn load_residual(&self) -> f64 {
+        self.load_residual
+    }
+
+    /// The last Newton step (pressure in p_H, gap in h_c).
+    pub fn last_step(&self) -> f64 {
+        self.last_step
+    }
+
+    /// Copy P and H0 into `to`.
+    pub fn save(&self, to: &mut SavedPressures) {
+        to.p.copy_from_slice(&self.p);
+        to.h0 = self.h0;
+    }
+
+    /// P and H0 back from `from`.
+    pub fn restore(&mut self, from: &SavedPressures) {
+        self.p.copy_from_slice(&from.p);
+        self.h0 = from.h0;
+    }
+
+    /// Start from the pressures `p_of(i)`, normalised to the load.
+    pub fn start(&mut self, grid: &Grid, mut p_of: impl FnMut(usize) -> f64) {
         for i in 0..self.n {
-            self.h[i] += self.h0 + 0.5 * self.x[i] * self.x[i];
-            hmin = hmin.min(self.h[i]);
+            self.p[i] = p_of(i);
+        }
+        self.normalise_load(grid.sc().dx);
+    }
+
+    /// Scale P so that ΔX Σ P = π/2.
+    fn normalise_load(&mut self, dx: f64) {
+        let s: f64 = self.p.iter().sum::<f64>() * dx;
+        if s > 0.0 {
+            let f = FRAC_PI_2 / s;
+            self.p.iter_mut().for_each(|v| *v *= f);
+        }
+    }
+
+    /// Choose H0 so that the smallest gap inside |X| ≤ 1 is `h_target`.
+    pub fn set_gap(&mut self, grid: &Grid, h_target: f64) {
+        self.h0 = 0.0;
+        self.film(grid);
+        let mut lo = f64::INFINITY;
+        for (h, x) in self.h.iter().zip(grid.x()) {
+            if x.abs() <= 1.0 {
+                lo = lo.min(*h);
+            }
+        }
+        self.h0 = h_target - lo;
+    }
+
+    /// Choose H0 so that the central gap H(0) is `h_c`.
+    pub fn set_central_gap(&mut self, grid: &Grid, h_c: f64) {
+        self.h0 = 0.0;
+        self.film(grid);
+        let h_center = interpolate(grid.x(), &self.h, 0.0);
+        self.h0 = h_c - h_center;
+    }
+
+    /// H = H0 + X²/2 + H_e(P) at every node; returns min H.
+    pub fn film(&mut self, grid: &Grid) -> f64 {
+        deformation::deformation(grid.kernel(), &self.p, &mut self.h);
+        let h0 = self.h0;
+        let mut hmin = f64::INFINITY;
+        for (h, x) in self.h.iter_mut().zip(grid.x()) {
+            *h += h0 + 0.5 * x * x;
+            hmin = hmin.min(*h);
         }
         hmin
     }
 
-    /// Column properties at pressure `p` (Pa): node temperatures (`thermal`) or T0.
-    fn column_at_node(&mut self, lub: &Lubricant, i: usize, p: f64, thermal: bool) {
-        if thermal {
-            let nz = self.nz;
-            self.col
-                .set_properties(lub, p, &self.temp[i * nz..(i + 1) * nz]);
-        } else {
-            self.col.set_uniform(lub, p, lub.t0_k);
+    /// Column properties at pressure `p` (Pa): the frame's node temperatures or T0.
+    fn column_at_node(f: &Frame, col: &mut Column, i: usize, p: f64) {
+        match f.temps {
+            Some(t) => {
+                let nz = f.grid.nz();
+                col.set_properties(f.lub, p, &t[i * nz..(i + 1) * nz]);
+            }
+            None => col.set_uniform(f.lub, p, f.lub.t0_k),
         }
     }
 
     /// Couette fluxes q0 = h m(p, T) at the nodes and their derivatives, scaled by
     /// ρ0 u_e a²/R.
-    fn node_couette(&mut self, lub: &Lubricant, thermal: bool) {
-        let sc = self.sc;
-        let inv = 1.0 / (lub.rho0 * sc.u_e);
+    fn node_couette(&mut self, f: &Frame, col: &mut Column) {
+        let sc = f.grid.sc();
+        let inv = 1.0 / (f.lub.rho0 * sc.u_e);
         for i in 0..self.n {
-            self.column_at_node(lub, i, sc.p_h * self.p[i], thermal);
-            let (m, dm) = self.col.couette_per_gap(sc.u1, sc.u2);
+            Self::column_at_node(f, col, i, sc.p_h * self.p[i]);
+            let (m, dm) = col.couette_per_gap(sc.u1, sc.u2);
             self.q0[i] = self.h[i] * m * inv;
             self.q0_h[i] = m * inv;
             self.q0_p[i] = self.h[i] * dm * sc.p_h * inv;
@@ -106,13 +287,13 @@ impl LineSolver {
     /// the cell at constant flux (q Δx = −∫e dp): the mean pressure's coefficient (geometric
     /// mean) blocks the flux across a steep outlet pressure drop and stalls Newton there, the
     /// arithmetic mean lets too much flow back through the inlet at heavy loads.
-    fn face_poiseuille(&mut self, lub: &Lubricant, thermal: bool) {
-        let sc = self.sc;
+    fn face_poiseuille(&mut self, fr: &Frame, col: &mut Column) {
+        let sc = fr.grid.sc();
         let gfac = sc.p_h / (sc.a * sc.dx);
         for f in 0..self.n - 1 {
             let g = gfac * (self.p[f + 1] - self.p[f]);
-            let left = self.node_poiseuille(lub, f, g, thermal);
-            let right = self.node_poiseuille(lub, f + 1, g, thermal);
+            let left = self.node_poiseuille(fr, col, f, g);
+            let right = self.node_poiseuille(fr, col, f + 1, g);
             let (el, er) = (left.coefficient(g), right.coefficient(g));
             let (lm, da, db) = log_mean(el, er);
             self.qp[f] = -lm * g;
@@ -126,16 +307,16 @@ impl LineSolver {
 
     /// Poiseuille flux q(g) − q(0) of node i's state (p, h, T) at gradient g (Pa/m), scaled
     /// by ρ0 u_e a²/R, with its derivatives in p (1/Pa), g (m/Pa) and h (1/m).
-    fn node_poiseuille(&mut self, lub: &Lubricant, i: usize, g: f64, thermal: bool) -> Poiseuille {
-        let sc = self.sc;
+    fn node_poiseuille(&self, f: &Frame, col: &mut Column, i: usize, g: f64) -> Poiseuille {
+        let sc = f.grid.sc();
         let inv = 1.0 / sc.qs;
         let h = sc.hs * self.h[i];
-        self.column_at_node(lub, i, sc.p_h * self.p[i], thermal);
-        self.col.solve(sc.law, h, g, sc.u1, sc.u2);
-        let (m, dm) = self.col.couette_per_gap(sc.u1, sc.u2);
-        let d = self.col.flux_derivatives();
+        Self::column_at_node(f, col, i, sc.p_h * self.p[i]);
+        col.solve(sc.law, h, g, sc.u1, sc.u2);
+        let (m, dm) = col.couette_per_gap(sc.u1, sc.u2);
+        let d = col.flux_derivatives();
         Poiseuille {
-            q: (self.col.flux() - h * m) * inv,
+            q: (col.flux() - h * m) * inv,
             dp: (d.dp - h * dm) * inv,
             dg: d.dg * inv,
             dh: (d.dh - m) * inv,
@@ -143,7 +324,7 @@ impl LineSolver {
     }
 
     /// Upwind Couette flux through face f.
-    pub(super) fn couette_face(&self, f: usize) -> f64 {
+    fn couette_face(&self, f: usize) -> f64 {
         if self.second_order && f >= 1 {
             1.5 * self.q0[f] - 0.5 * self.q0[f - 1]
         } else {
@@ -153,8 +334,9 @@ impl LineSolver {
 
     /// Residuals F_i (scaled), complementarity Φ_i = min(P_i, F_i), load residual; returns
     /// the merit Σ Φ² + r_load².
-    fn residuals(&mut self) -> f64 {
-        let scale = 1.0 / (self.sc.h_ref * self.sc.dx);
+    fn residuals(&mut self, grid: &Grid) -> f64 {
+        let sc = grid.sc();
+        let scale = 1.0 / (sc.h_ref * sc.dx);
         let mut merit = 0.0;
         let mut load = 0.0;
         let mut res: f64 = 0.0;
@@ -162,7 +344,7 @@ impl LineSolver {
             let flux_out = self.couette_face(i) + self.qp[i];
             let flux_in = self.couette_face(i - 1) + self.qp[i - 1];
             self.fres[i] = (flux_out - flux_in) * scale;
-            let (phi, wa, wb) = self.complementarity(i);
+            let (phi, wa, wb) = self.complementarity(grid, i);
             self.phi[i] = phi;
             self.wa[i] = wa;
             self.wb[i] = wb;
@@ -170,7 +352,7 @@ impl LineSolver {
             res = res.max(phi.abs());
             load += self.p[i];
         }
-        self.load_residual = (self.sc.dx * load - FRAC_PI_2) / FRAC_PI_2;
+        self.load_residual = (sc.dx * load - FRAC_PI_2) / FRAC_PI_2;
         self.residual_p = res;
         merit + self.load_residual * self.load_residual
     }
@@ -180,8 +362,8 @@ impl LineSolver {
     /// never cavitates there), the Fischer–Burmeister function P + F − √(P² + F²) downstream.
     /// (The min(P, F) form chatters between active sets across the steep outlet pressure drop;
     /// the Fischer–Burmeister form is smooth away from P = F = 0 and took fewer iterations.)
-    fn complementarity(&self, i: usize) -> (f64, f64, f64) {
-        if self.x[i] <= 0.0 {
+    fn complementarity(&self, grid: &Grid, i: usize) -> (f64, f64, f64) {
+        if grid.x()[i] <= 0.0 {
             return (self.fres[i], 0.0, 1.0);
         }
         let (a, b) = (self.p[i], self.fres[i]);
@@ -193,16 +375,16 @@ impl LineSolver {
         (a + b - r, 1.0 - a / r, 1.0 - b / r)
     }
 
-    /// Film, fluxes and residuals of the current P, H0 (and temperatures when `thermal`).
+    /// Film, fluxes and residuals of the current P, H0 (at the frame's temperatures).
     /// None when the film is not positive everywhere.
-    pub(super) fn evaluate(&mut self, lub: &Lubricant, thermal: bool) -> Option<f64> {
-        let hmin = self.film();
+    pub fn evaluate(&mut self, f: &Frame, col: &mut Column) -> Option<f64> {
+        let hmin = self.film(f.grid);
         if hmin.is_nan() || hmin <= 0.0 {
             return None;
         }
-        self.node_couette(lub, thermal);
-        self.face_poiseuille(lub, thermal);
-        let m = self.residuals();
+        self.node_couette(f, col);
+        self.face_poiseuille(f, col);
+        let m = self.residuals(f.grid);
         m.is_finite().then_some(m)
     }
 
@@ -237,10 +419,12 @@ impl LineSolver {
     }
 
     /// Assemble the Newton system J δ = −Φ: unknowns P_1 … P_{n−2}, H0.
-    fn assemble(&mut self) {
+    fn assemble(&mut self, grid: &Grid) {
         let n = self.n;
         let m = n - 1;
-        let scale = 1.0 / (self.sc.h_ref * self.sc.dx);
+        let sc = grid.sc();
+        let kernel = grid.kernel();
+        let scale = 1.0 / (sc.h_ref * sc.dx);
         self.jac.fill(0.0);
         for i in 1..n - 1 {
             let r = i - 1;
@@ -264,7 +448,7 @@ impl LineSolver {
                 for (k, v) in row[..m - 1].iter_mut().enumerate() {
                     let node = k + 1;
                     let d = node.abs_diff(j);
-                    *v += c * self.kernel[d];
+                    *v += c * kernel[d];
                 }
             }
             for (o, &c) in cp.iter().enumerate() {
@@ -276,7 +460,7 @@ impl LineSolver {
             row[m - 1] = ch.iter().sum::<f64>() * scale;
         }
         let r = m - 1;
-        let w = self.sc.dx / FRAC_PI_2;
+        let w = sc.dx / FRAC_PI_2;
         for k in 0..m - 1 {
             self.jac[r * m + k] = w;
         }
@@ -285,26 +469,26 @@ impl LineSolver {
     }
 
     /// Assemble and solve one Newton system; the direction is left in `rhs`. Returns the
-    /// step size max(|δP|∞, |δH0|/H_ref).
-    pub(super) fn newton_direction(&mut self, iteration: usize) -> Result<f64, TehlError> {
-        self.assemble();
+    /// step size max(|δP|∞, |δH0|/H_ref), or what broke down.
+    pub fn newton_direction(&mut self, grid: &Grid) -> Result<f64, &'static str> {
+        self.assemble(grid);
         let m = self.n - 1;
         if !lu_factor(&mut self.jac, m, &mut self.piv) {
-            return Err(self.breakdown(iteration, "singular Newton matrix"));
+            return Err("singular Newton matrix");
         }
         lu_solve(&self.jac, m, &self.piv, &mut self.rhs);
-        self.step_size(iteration)
+        self.step_size(grid)
     }
 
     /// max(|δP|∞, |δH0|/H_ref) of the direction in `rhs`.
-    fn step_size(&mut self, iteration: usize) -> Result<f64, TehlError> {
+    fn step_size(&mut self, grid: &Grid) -> Result<f64, &'static str> {
         let m = self.n - 1;
         let dp = self.rhs[..m - 1].iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let dh = self.rhs[m - 1].abs() / self.sc.h_ref;
+        let dh = self.rhs[m - 1].abs() / grid.sc().h_ref;
         let step = dp.max(dh);
         self.last_step = step;
         if !step.is_finite() {
-            return Err(self.breakdown(iteration, "non-finite Newton step"));
+            return Err("non-finite Newton step");
         }
         Ok(step)
     }
@@ -313,14 +497,13 @@ impl LineSolver {
     /// `max_step_p`, then halved (up to five times) until the merit decreases and the film
     /// stays positive; if no trial decreases the merit the best admissible one is taken, and
     /// if none keeps the film positive the halving goes on (to 2^−13).
-    /// P is projected onto P ≥ 0. Returns the new merit.
-    pub(super) fn line_search(
+    /// P is projected onto P ≥ 0. Returns the new merit, or what broke down.
+    pub fn line_search(
         &mut self,
-        lub: &Lubricant,
-        thermal: bool,
+        f: &Frame,
+        col: &mut Column,
         merit0: f64,
-        iteration: usize,
-    ) -> Result<f64, TehlError> {
+    ) -> Result<f64, &'static str> {
         let m = self.n - 1;
         self.p_save.copy_from_slice(&self.p);
         let h0_save = self.h0;
@@ -337,7 +520,7 @@ impl LineSolver {
                 break;
             }
             self.apply_step(alpha, h0_save);
-            if let Some(merit) = self.evaluate(lub, thermal) {
+            if let Some(merit) = self.evaluate(f, col) {
                 if merit < (1.0 - 1e-4 * alpha) * merit0 {
                     return Ok(merit);
                 }
@@ -350,10 +533,9 @@ impl LineSolver {
         match best {
             Some((alpha, _)) => {
                 self.apply_step(alpha, h0_save);
-                self.evaluate(lub, thermal)
-                    .ok_or_else(|| self.breakdown(iteration, "line search"))
+                self.evaluate(f, col).ok_or("line search")
             }
-            None => Err(self.breakdown(iteration, "no step keeps the film positive")),
+            None => Err("no step keeps the film positive"),
         }
     }
 
