@@ -139,9 +139,10 @@ impl Coupling {
     }
 }
 
-/// Where the outer iteration stands when it stops, for the errors.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Progress {
+/// Where the outer temperature iteration stood when it stopped: the history a divergence
+/// error carries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThermalProgress {
     /// Temperature updates done.
     pub updates: usize,
     /// Last largest temperature change of an update, K.
@@ -200,7 +201,7 @@ pub(super) trait CoupledFilm {
     ) -> (Self::Solution, HeatBudget);
 
     /// The divergence error for `reason`.
-    fn diverged(&self, p: &Progress, reason: &'static str) -> Self::Error;
+    fn diverged(&self, p: &ThermalProgress, reason: &'static str) -> Self::Error;
 
     /// The runaway error: G(T) at `hottest` K after `updates` updates.
     fn runaway(&self, updates: usize, hottest: f64) -> Self::Error;
@@ -275,8 +276,8 @@ impl History {
     }
 
     /// The state for an error after an update of change `change` and G(T) at `hottest`.
-    fn progress(&self, change: f64, hottest: f64) -> Progress {
-        Progress {
+    fn progress(&self, change: f64, hottest: f64) -> ThermalProgress {
+        ThermalProgress {
             updates: self.updates,
             change_k: change,
             best_change_k: self.best_change,
@@ -363,7 +364,7 @@ fn converged<F: CoupledFilm>(
     film: &mut F,
     lub: &Lubricant,
     prm: &CouplingParams,
-    p: &Progress,
+    p: &ThermalProgress,
 ) -> Result<F::Solution, F::Error> {
     let (c, field) = film.parts();
     field.copy_from_slice(&c.entry);

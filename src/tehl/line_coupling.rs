@@ -4,7 +4,7 @@
 //! (an update they cannot follow is halved, up to three times), the best field's pressures
 //! and gap kept for a restart, the `TEHL_TRACE` line.
 
-use super::coupling::{self, CoupledFilm, Coupling, CouplingParams, Progress};
+use super::coupling::{self, CoupledFilm, Coupling, CouplingParams, ThermalProgress};
 use super::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use super::line::{FilmSolution, LineSolver, NewtonProgress};
 use super::lubricant::Lubricant;
@@ -129,7 +129,7 @@ impl CoupledFilm for LineSolver {
         (sol, sol.heat)
     }
 
-    fn diverged(&self, p: &Progress, reason: &'static str) -> TehlError {
+    fn diverged(&self, p: &ThermalProgress, reason: &'static str) -> TehlError {
         let c = self.grid.contact();
         TehlError::ThermalDiverged {
             updates: p.updates,

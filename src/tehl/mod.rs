@@ -90,6 +90,7 @@ mod station;
 pub mod thermal;
 
 pub use contact::{LineContact, PointContact};
+pub use coupling::ThermalProgress;
 pub use ladder::{film_ladder, finer_film, on_film};
 pub use line::{FilmProfiles, FilmSolution, LineSolver};
 pub use lubricant::Lubricant;

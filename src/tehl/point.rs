@@ -35,7 +35,7 @@
 
 use super::closed_form::{hertz_point, nijenbanning_h_c, point_groups};
 use super::contact::PointContact;
-use super::coupling::{self, CoupledFilm, Coupling, CouplingParams, Progress};
+use super::coupling::{self, CoupledFilm, Coupling, CouplingParams, ThermalProgress};
 use super::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use super::lubricant::Lubricant;
 use super::multigrid::{central_value, CycleRecord, Multigrid, Physics};
@@ -88,25 +88,21 @@ pub enum PointError {
     /// station of the energy equation left at a residual above `tehl.tolerance_t_k`: try
     /// more layers, `tehl.film_layers`) or "heat budget not closed".
     #[error(
-        "point TEHL temperature iteration diverged ({reason}) after {updates} updates at \
-         F = {load_n:.6e} N: last temperature change {change_k:.3e} K, smallest \
-         {best_change_k:.3e} K at update {best_update}, hottest film \
-         {max_temperature_k:.1} K, largest station residual {station_residual_k:.2e} K, \
-         {layers} film layers"
+        "point TEHL temperature iteration diverged ({reason}) after {} updates at \
+         F = {load_n:.6e} N: last temperature change {:.3e} K, smallest {:.3e} K at update \
+         {}, hottest film {:.1} K, largest station residual {station_residual_k:.2e} K, \
+         {layers} film layers",
+        .progress.updates,
+        .progress.change_k,
+        .progress.best_change_k,
+        .progress.best_update,
+        .progress.max_temperature_k
     )]
     ThermalDiverged {
-        /// Temperature updates done.
-        updates: usize,
         /// Which test stopped it.
         reason: &'static str,
-        /// Last largest temperature change of an update, K.
-        change_k: f64,
-        /// Smallest such change reached, K.
-        best_change_k: f64,
-        /// Update at which it was reached.
-        best_update: usize,
-        /// Hottest film temperature of the last update, K.
-        max_temperature_k: f64,
+        /// The iteration's history.
+        progress: ThermalProgress,
         /// Largest scaled residual a station of the energy equation was left at in the last
         /// update, over all rows, K.
         station_residual_k: f64,
@@ -759,14 +755,10 @@ impl CoupledFilm for PointSolver {
         (sol, sol.heat)
     }
 
-    fn diverged(&self, p: &Progress, reason: &'static str) -> PointError {
+    fn diverged(&self, p: &ThermalProgress, reason: &'static str) -> PointError {
         PointError::ThermalDiverged {
-            updates: p.updates,
             reason,
-            change_k: p.change_k,
-            best_change_k: p.best_change_k,
-            best_update: p.best_update,
-            max_temperature_k: p.max_temperature_k,
+            progress: *p,
             station_residual_k: self.station_residual_k,
             layers: self.nz,
             load_n: self.contact.load_n,
