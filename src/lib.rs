@@ -13,6 +13,7 @@
 //! (figures) → `cli` (parse and call). `io` sits below `sweep` because the sweep writes
 //! through it.
 
+pub mod basins;
 pub mod cli;
 pub mod config;
 pub mod continuation;

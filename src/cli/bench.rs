@@ -12,6 +12,8 @@
 //! - `tehl`: one thermal line-contact solve at the study's 3-2 point load and radius, SR 0.5,
 //!   from 2.65 to 50 m/s, cold (Hertzian start) and warm (from the solve at the next lower
 //!   speed): wall time, Newton iterations, temperature updates, film layers, continuation.
+//! - `basins`: one Ω's basins of 41 × 41 initial conditions with early stopping against the
+//!   same starts each run to its end, one core: time, forcing periods per start, fractions.
 //! - `chain`: one TEHL chain (isothermal and thermal) of the seed operating point.
 //! - `plot`: drawing a bifurcation figure of 10⁶ Poincaré points (4000 Ω × 250 points).
 //! - `reference`: the reference problems' results (Lorenz, Ueda–Duffing, Floquet, Mathieu).
@@ -87,6 +89,11 @@ pub const SECTIONS: &[Section] = &[
         name: "flash",
         about: "the flash temperature under the dynamic load: its film table, and the post-processing per Omega against the orbit itself",
         run: flash,
+    },
+    Section {
+        name: "basins",
+        about: "one Omega's basins of 41 x 41 initial conditions with early stopping against every one run to its end (one core)",
+        run: basins,
     },
     Section {
         name: "chain",
@@ -478,6 +485,66 @@ fn shooting() -> anyhow::Result<()> {
         "seed-quick, {n} Omega on one core: unverified continuation {t_default:.1} s, verified shooting {t_shoot:.1} s: speed-up {:.1}x",
         t_default / t_shoot
     );
+    Ok(())
+}
+
+/// The basins of 41 × 41 initial conditions on (q̄(0), q̄′(0)) ∈ [−1, 3] × [−2, 2] of the main
+/// job's no-flash model inside its low hysteresis loop (f_m 0.05, Ω 0.63) and where P-1 and P-2
+/// coexist (f_m 0.10, Ω 1.28), with and without early stopping, on one core.
+fn basins() -> anyhow::Result<()> {
+    use crate::basins::{map_basins, Starts};
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    for (f_m, omega) in [(0.05, 0.63), (0.10, 1.28)] {
+        let sweep = crate::config::SweepFile::from_toml_str(&format!(
+            "name = \"bench\"\n[dynamics]\ncoefficients = \"chain\"\nf_m = {f_m}\n\
+             [chain]\nvariant = \"no-flash\"\n[basins]\npoints = [41, 41]\n"
+        ))?;
+        let coeffs = crate::mesh::Coefficients::from_sweep(&sweep)?;
+        let model = Model::new(&coeffs, &sweep.dynamics);
+        let settings = OrbitSettings::from_config(&sweep.dynamics);
+        let mut rule = sweep.basins.clone().ok_or_else(|| anyhow!("no [basins]"))?;
+        let starts = Starts::new(&rule, crate::dynamics::initial_state(&sweep.dynamics));
+        let mut runs = Vec::new();
+        for early in [true, false] {
+            rule.early_stop = early;
+            let t = Instant::now();
+            let m = pool.install(|| map_basins(&model, &settings, omega, &rule, &starts, &|| {}));
+            runs.push((m, t.elapsed().as_secs_f64()));
+        }
+        let fractions = |m: &crate::basins::BasinMap| {
+            m.attractors
+                .iter()
+                .map(|a| format!("{} {:.4}", a.label, a.fraction))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let differ = runs[0]
+            .0
+            .labels
+            .iter()
+            .zip(&runs[1].0.labels)
+            .filter(|(a, b)| a != b)
+            .count();
+        for ((m, secs), what) in runs
+            .iter()
+            .zip(["early stopping", "every start to its end"])
+        {
+            println!(
+                "f_m {f_m}, Omega {omega}, {} starts, {what}: {secs:.1} s, {:.1} forcing periods and {:.0} steps per start, {} run to the end; {}",
+                m.count,
+                m.periods_per_start(),
+                m.steps as f64 / m.count as f64,
+                m.to_end,
+                fractions(m)
+            );
+        }
+        println!(
+            "f_m {f_m}, Omega {omega}: early stopping {:.1}x cheaper in time, {:.1}x in forcing periods; {differ} of {} labels differ",
+            runs[1].1 / runs[0].1,
+            runs[1].0.periods_per_start() / runs[0].0.periods_per_start(),
+            runs[0].0.count
+        );
+    }
     Ok(())
 }
 

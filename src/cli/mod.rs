@@ -1,6 +1,7 @@
 //! Command-line interface: one file per subcommand. Parses, validates, calls the library,
 //! prints. No physics here.
 
+mod basins;
 mod bench;
 mod bench_scale;
 mod chain;
@@ -68,6 +69,8 @@ pub enum Command {
     Continue(continue_::ContinueArgs),
     /// Integrate one mesh frequency Ω: class, Lyapunov exponent, Floquet multipliers, mesh force.
     Orbit(orbit::OrbitArgs),
+    /// The coexisting attractors of one Ω and their basins over the `[basins]` initial conditions.
+    Basins(basins::BasinsArgs),
     /// Measure the engine's speed and accuracy on this machine (`--section NAME`; all by default).
     Bench(bench::BenchArgs),
     /// Thermal EHL: `tehl line` solves one line contact (MODEL.md §5).
@@ -194,6 +197,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Slurm(args) => slurm::run(&args),
         Command::Chain(args) => chain::run(&args),
         Command::Orbit(args) => orbit::run(&args),
+        Command::Basins(args) => basins::run(&args),
         Command::Continue(args) => continue_::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Tehl(args) => tehl::run(&args),

@@ -6,6 +6,7 @@
 //! study's values and the assumptions of MODEL.md; every key is documented in
 //! `sweeps/README.md` and on the struct fields below.
 
+mod basins;
 mod chain;
 mod dynamics;
 mod flash;
@@ -14,6 +15,7 @@ mod lubricant;
 mod sweep;
 mod tehl;
 
+pub use basins::{BasinsConfig, MAX_INITIAL_CONDITIONS, STATE_COMPONENTS};
 pub use chain::{ChainConfig, ChainSpeed, ContactModel, Variant};
 pub use dynamics::{
     CoefficientSource, DynamicsConfig, DynamicsModel, ExplicitHarmonics, Harmonics, InitialConfig,
@@ -69,6 +71,10 @@ pub struct SweepFile {
     /// The flash temperature under the dynamic load and the scuffing indicator (MODEL.md §13).
     #[serde(default)]
     pub flash: FlashConfig,
+    /// A basin study: the initial conditions per Ω and how their attractors are identified
+    /// (`crate::basins`). Absent: one start per Ω, as a sweep runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub basins: Option<BasinsConfig>,
     /// The Ω range and how it is swept.
     #[serde(default)]
     pub sweep: SweepConfig,
@@ -222,6 +228,9 @@ impl SweepFile {
                 "needs chain.speed = \"fixed\": the flash temperature's film table is solved at \
                  the operating speed (operating.speed_rpm), not at every Ω's",
             ));
+        }
+        if let Some(b) = &self.basins {
+            b.validate(self.dynamics.model == DynamicsModel::OneDof)?;
         }
         self.sweep.validate()?;
         validate_grid(&self.grid)

@@ -14,7 +14,9 @@ fn manifest(rel: &str) -> String {
 /// fields appear as null leaves.
 fn default_keys() -> BTreeSet<String> {
     let sweep = SweepFile::from_toml_str("name = \"x\"").unwrap();
-    let tree = serde_json::to_value(&sweep).unwrap();
+    let mut tree = serde_json::to_value(&sweep).unwrap();
+    // an absent [basins] is not serialised: its keys are those of a present one
+    tree["basins"] = serde_json::to_value(gearsweep::config::BasinsConfig::default()).unwrap();
     let mut out = BTreeSet::new();
     fn walk(v: &serde_json::Value, prefix: &str, out: &mut BTreeSet<String>) {
         match v.as_object() {
@@ -221,7 +223,9 @@ fn documented_limits_are_the_constants() {
 
 /// Rows of sweeps/README.md whose default cell says where the value comes from instead of
 /// stating it (each with why); every other row's default must be the code's.
-const DESCRIBED_DEFAULTS: [(&str, &str); 6] = [
+const DESCRIBED_DEFAULTS: [(&str, &str); 8] = [
+    ("basins.points", "none: a [basins] gives points or samples"),
+    ("basins.samples", "none: a [basins] gives points or samples"),
     (
         "tehl.point.levels",
         "the deepest the node count allows when unset",
@@ -309,7 +313,9 @@ fn states(cell: &str, code: &serde_json::Value) -> bool {
 /// cannot drift from `Default`): numbers to 1e-12, strings, booleans and inline tables exactly.
 #[test]
 fn every_documented_default_is_the_codes() {
-    let tree = serde_json::to_value(SweepFile::from_toml_str("name = \"x\"").unwrap()).unwrap();
+    let mut tree = serde_json::to_value(SweepFile::from_toml_str("name = \"x\"").unwrap()).unwrap();
+    // an absent [basins] is not serialised: its defaults are those of a present one
+    tree["basins"] = serde_json::to_value(gearsweep::config::BasinsConfig::default()).unwrap();
     let rows = documented_rows();
     assert!(rows.len() > 100, "found only {} key rows", rows.len());
     for (key, _) in DESCRIBED_DEFAULTS {
@@ -351,7 +357,13 @@ fn stated_range(meaning: &str) -> Option<(f64, f64)> {
 /// Whether the sweep with `key = value` (and every other key at its default) validates.
 fn accepts(key: &str, value: &str) -> Result<(), String> {
     let (table, last) = key.rsplit_once('.').unwrap_or(("", key));
-    let text = format!("name = \"x\"\n[{table}]\n{last} = {value}\n");
+    // a [basins] table needs its initial conditions besides the key under test
+    let with = if table == "basins" && last != "points" && last != "samples" {
+        "points = [2, 2]\n"
+    } else {
+        ""
+    };
+    let text = format!("name = \"x\"\n[{table}]\n{with}{last} = {value}\n");
     SweepFile::from_toml_str(&text)
         .map(|_| ())
         .map_err(|e| e.to_string())
@@ -361,7 +373,8 @@ fn accepts(key: &str, value: &str) -> Result<(), String> {
 /// accepted, a step past either end refused with an error naming the key.
 #[test]
 fn every_documented_range_is_the_one_validation_enforces() {
-    let tree = serde_json::to_value(SweepFile::from_toml_str("name = \"x\"").unwrap()).unwrap();
+    let mut tree = serde_json::to_value(SweepFile::from_toml_str("name = \"x\"").unwrap()).unwrap();
+    tree["basins"] = serde_json::to_value(gearsweep::config::BasinsConfig::default()).unwrap();
     let mut checked = 0;
     let mut wrong = Vec::new();
     for (key, _, meaning) in documented_rows() {

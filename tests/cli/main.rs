@@ -9,6 +9,7 @@
 mod common;
 
 mod architecture;
+mod basins;
 mod cli_mesh;
 mod cli_tehl;
 mod config_keys;
