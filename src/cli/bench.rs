@@ -64,7 +64,7 @@ pub const SECTIONS: &[Section] = &[
     },
     Section {
         name: "tehl",
-        about: "one thermal line-contact solve from 2.65 to 50 m/s, cold and warm",
+        about: "one thermal line-contact solve from 2.65 to 50 m/s, cold and warm; the cold ones against 2.65 m/s",
         run: tehl_speeds,
     },
     Section {
@@ -670,6 +670,7 @@ fn tehl_speeds() -> anyhow::Result<()> {
         u_s: 0.5 * u_e,
     };
     warm.solve(&at(1.0), &lub, true)?;
+    let mut cold_ms = Vec::new();
     for u_e in [2.65, 10.0, 30.0, 50.0] {
         for (name, solver) in [("cold", &mut cold), ("warm", &mut warm)] {
             let t = Instant::now();
@@ -686,8 +687,19 @@ fn tehl_speeds() -> anyhow::Result<()> {
                 f.nodes[1],
                 f.continuation_steps
             );
+            if name == "cold" {
+                cold_ms.push((u_e, t.elapsed().as_secs_f64() * 1e3));
+            }
         }
     }
+    let base = cold_ms[0].1;
+    let ratios: Vec<String> = (cold_ms.iter().skip(1))
+        .map(|(u, ms)| format!("{u} m/s {:.1}x", ms / base))
+        .collect();
+    println!(
+        "tehl thermal cold solve against the cold one at 2.65 m/s (same run): {}",
+        ratios.join(", ")
+    );
     Ok(())
 }
 

@@ -70,6 +70,19 @@ pub struct TehlConfig {
     /// seed pair at 5809 r/min, u_e = 30.1 m/s, SR −0.03 has a station of the energy equation
     /// without a root on 11 and on 21 layers and converges in 13 updates on 41.
     pub max_fallback_film_layers: usize,
+    /// The layer rule (MODEL.md §5, `src/tehl/ladder.rs`): a thermal solve whose thermal
+    /// loading L_T = β* η0 u_e²/K (dimensionless; β* the viscosity law's own temperature
+    /// coefficient) is at least this starts on the first film of its ladder with at least
+    /// `layer_rule_layers` layers instead of failing through the coarser ones (default 2;
+    /// 0: no rule, every solve starts on `film_layers`). Measured at 531 N/mm, R 27.9 mm,
+    /// SR 0.5: 11 layers converge at L_T 0.7 (5 m/s) and fail at 2.7 (10 m/s).
+    pub layer_rule_loading: f64,
+    /// Each further factor of this in L_T above `layer_rule_loading` asks for the next film
+    /// (2n − 1 layers: 21, 41, 81 with the defaults; default 5, dimensionless, 1.5–1000).
+    /// Measured at the same contact: 21 layers fail at L_T 24 (30 m/s), 31 and 41 converge.
+    pub layer_rule_ratio: f64,
+    /// Layers the rule asks for at `layer_rule_loading` (default 21; odd, 3–101).
+    pub layer_rule_layers: usize,
     /// Temperature updates a thermal attempt may take when a fallback (finer film,
     /// continuation) follows it; the last attempt may take `max_thermal_updates` (default 60).
     pub fallback_after_updates: usize,
@@ -141,6 +154,9 @@ impl Default for TehlConfig {
             max_temperature_k: 1000.0,
             fallback_film_layers: 21,
             max_fallback_film_layers: 41,
+            layer_rule_loading: 2.0,
+            layer_rule_ratio: 5.0,
+            layer_rule_layers: 21,
             fallback_after_updates: 60,
             continuation: true,
             fallback_grid_nodes: 97,
@@ -248,6 +264,30 @@ impl TehlConfig {
             return Err(Invalid::new(
                 "tehl.max_fallback_film_layers",
                 format!("must be at most 101, got {}", self.max_fallback_film_layers),
+            ));
+        }
+        check_range(
+            "tehl.layer_rule_loading",
+            self.layer_rule_loading,
+            0.0,
+            1.0e6,
+            "",
+        )?;
+        check_range(
+            "tehl.layer_rule_ratio",
+            self.layer_rule_ratio,
+            1.5,
+            1000.0,
+            "",
+        )?;
+        if !(3..=101).contains(&self.layer_rule_layers) || self.layer_rule_layers.is_multiple_of(2)
+        {
+            return Err(Invalid::new(
+                "tehl.layer_rule_layers",
+                format!(
+                    "must be odd and between 3 and 101, got {}",
+                    self.layer_rule_layers
+                ),
             ));
         }
         if self.fallback_grid_nodes != 0 && !(33..=2049).contains(&self.fallback_grid_nodes) {

@@ -17,18 +17,22 @@
 //! The table is checked against direct solves off its nodes (`chain.table_tolerance`). A
 //! thermal table that fails the check, or one of whose solves fails, is solved again on a
 //! finer film (the next of [`crate::tehl::film_ladder`], 2L − 1 layers, up to
-//! `chain.max_film_layers`): the check, not a speed rule, decides the film (measured for the
-//! seed pair, `scripts/chain-over-omega.sh`: 11 layers pass at 1452 and 2904 r/min;
-//! 4357–8713 r/min need 21–41; more nodes per side follow).
+//! `chain.max_film_layers`): the check decides the film (measured for the seed pair,
+//! `scripts/chain-over-omega.sh`: 11 layers pass at 1452 r/min, 2904 r/min needs 21,
+//! 4357–10 166 r/min 41; more nodes per side follow). A table starts on the film the layer
+//! rule of `tehl/ladder.rs` asks for at the path's fastest entrainment speed, so these
+//! tables are not first solved, and failed, on the coarser films.
 
 use super::critical::{critical_points, CriticalError, CriticalPoint};
 use super::friction::{xu_kahraman, FrictionInputs};
 use super::table::{FilmModel, FilmPoint, FilmTable, TableError};
+use crate::config::TehlConfig;
 use crate::config::{FrictionModel, SweepFile, Variant};
 use crate::fourier::{self, FourierError, FourierFit};
 use crate::gear::{kinematics, ContactLine, GearPair, GeometryError, MeshCycle};
 use crate::quadrature::gauss_legendre;
-use crate::tehl::{finer_film, on_film, LineSolver, Lubricant};
+use crate::tehl::{finer_film, first_film_with, on_film, rule_layers, thermal_loading};
+use crate::tehl::{LineSolver, Lubricant};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::time::Instant;
@@ -483,6 +487,9 @@ fn checked_table(
     let w_hi = loads.iter().copied().fold(0.0, f64::max);
     let c = &sweep.chain;
     let mut tehl = sweep.tehl.clone();
+    if model.thermal {
+        tehl = rule_film(&tehl, model, g, c.max_film_layers);
+    }
     let mut per_side = c.table_nodes_per_side;
     loop {
         let mut solver = LineSolver::new(&tehl);
@@ -520,6 +527,27 @@ fn checked_table(
             return Err(e);
         }
     }
+}
+
+/// The film a thermal table starts on: the layer rule's (`tehl::rule_layers`) at the fastest
+/// entrainment speed of the path of contact (u_e is linear in s: at one of its ends), the
+/// first film of the chain's ladder up to `max_layers` with that many layers — so that a
+/// table at high speed is not first solved, and failed, on the coarser films.
+fn rule_film(tehl: &TehlConfig, model: &FilmModel, g: &GearPair, max_layers: usize) -> TehlConfig {
+    let w = 1.0; // the speeds do not depend on the load
+    let u_e = model
+        .contact(0.0, w)
+        .u_e
+        .max(model.contact(g.g_alpha, w).u_e);
+    let need = rule_layers(tehl, thermal_loading(model.lubricant, u_e));
+    if need <= tehl.film_layers {
+        return tehl.clone();
+    }
+    on_film(
+        tehl,
+        first_film_with(tehl.film_layers, max_layers, need),
+        max_layers,
+    )
 }
 
 /// Whether a finer film may cure a failed table: a solve that failed numerically or the

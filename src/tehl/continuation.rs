@@ -1,6 +1,11 @@
 //! What a line solve does when the direct one fails (MODEL.md §5), as methods of
 //! [`LineSolver`]: a finer film, then continuation in speed.
 //!
+//! First, for a thermal solve, the layer rule of `ladder.rs`: a contact whose thermal
+//! loading asks for more layers than this film has is solved on the first finer film of the
+//! ladder that has them, with that film's fallbacks (measured, 531 N/mm, R = 27.9 mm, SR 0.5
+//! from Hertz: at 30 m/s the 11- and 21-layer attempts that fail took 85 % of the solve).
+//!
 //! Order: the direct solve (a failed warm start retried from Hertz); for a thermal solve, the
 //! same contact on `tehl.fallback_film_layers` layers across the film (a solver of its own,
 //! allocated with this one), and if that fails too on 2n − 1 layers, up to
@@ -38,6 +43,7 @@
 //! [`TehlError::ContinuationFailed`], with the direct failure and the last one.
 
 use super::contact::LineContact;
+use super::ladder;
 use super::line::LineSolver;
 use super::lubricant::Lubricant;
 use super::{FilmSolution, TehlError};
@@ -161,6 +167,32 @@ impl LineSolver {
         }
     }
 
+    /// The layer rule (`ladder.rs`): when contact `c`'s thermal loading asks for more layers
+    /// than this film has, the solve (with its fallbacks) is the finer film's, warm-started
+    /// from this film's last solution when that is the current one; None when this film has
+    /// the layers asked for, or no finer film.
+    fn solve_on_rule_film(
+        &mut self,
+        c: &LineContact,
+        lub: &Lubricant,
+        warm: bool,
+    ) -> Option<Result<FilmSolution, TehlError>> {
+        let need = ladder::rule_layers(self.settings(), ladder::thermal_loading(lub, c.u_e));
+        if need <= self.grid.nz() {
+            return None;
+        }
+        let mut fine = self.fallbacks.fine.take()?;
+        if warm && !self.fallbacks.on_fine {
+            fine.warm_from(self);
+        }
+        let outcome = fine.solve_robust(c, lub, true, warm);
+        self.fallbacks.fine = Some(fine);
+        if outcome.is_ok() {
+            self.fallbacks.on_fine = true;
+        }
+        Some(outcome)
+    }
+
     /// The direct solve, then the fallbacks (module doc).
     pub(super) fn solve_robust(
         &mut self,
@@ -169,6 +201,11 @@ impl LineSolver {
         thermal: bool,
         warm: bool,
     ) -> Result<FilmSolution, TehlError> {
+        if thermal {
+            if let Some(outcome) = self.solve_on_rule_film(c, lub, warm) {
+                return outcome;
+            }
+        }
         let (quick, full) = (
             self.settings().fallback_after_updates,
             self.settings().max_thermal_updates,

@@ -5,6 +5,19 @@
 //! coarser film leaves the outer iteration circling or a station without a root
 //! (`continuation.rs`).
 //!
+//! The layer rule chooses the film up front from the thermal loading L_T = β* η0 u_e²/K
+//! (the Brinkman number of the inlet's rolling shear at the ambient viscosity, MODEL.md §5;
+//! Gupta's and Murch–Wilson's reduction factors are functions of it): at L_T ≥
+//! `tehl.layer_rule_loading` a thermal solve needs at least `tehl.layer_rule_layers` layers,
+//! 2n − 1 more for each factor `tehl.layer_rule_ratio` beyond ([`rule_layers`]), and starts
+//! on the first film of its ladder that has them ([`first_film_with`]) instead of failing
+//! through the coarser ones (measured at 531 N/mm, R = 27.9 mm, SR 0.5 from Hertz: 11 layers
+//! converge at 5 m/s, L_T = 0.7, and fail at 10 m/s, L_T = 2.7, where 21 converge; 21 fail at
+//! 30 m/s, L_T = 24, where 31, 41 and 61 converge within 0.1 % in h_c and 0.2 % in ΔT). The
+//! rule is absolute — a count of layers, not a number of rungs — so every solver of a ladder
+//! and the chain's table agree on it. The station-residual and heat-budget guards of
+//! `coupling.rs` still judge every film; one that fails still climbs the ladder.
+//!
 //! One policy, two users: the line solver's finer-film fallbacks (`line.rs` builds the
 //! ladder of solvers, `tehl.fallback_film_layers` up to `tehl.max_fallback_film_layers`;
 //! `continuation.rs` walks it) and the chain's table refinement (`mesh/chain.rs`, up to
@@ -15,9 +28,42 @@
 //! assert_eq!(film_ladder(11, 41).collect::<Vec<_>>(), [11, 21, 41]);
 //! assert_eq!(film_ladder(21, 31).collect::<Vec<_>>(), [21, 31]);
 //! assert_eq!(film_ladder(41, 41).collect::<Vec<_>>(), [41]);
+//! assert_eq!(gearsweep::tehl::first_film_with(11, 41, 31), 41);
+//! assert_eq!(gearsweep::tehl::first_film_with(11, 41, 0), 11);
 //! ```
 
+use super::lubricant::Lubricant;
 use crate::config::TehlConfig;
+
+/// The thermal loading L_T = β* η0 u_e²/K_oil of entrainment speed `u_e` (m/s) with the
+/// viscosity law's own temperature coefficient β* (dimensionless).
+pub fn thermal_loading(lub: &Lubricant, u_e: f64) -> f64 {
+    lub.beta_star() * lub.eta0_pa_s * u_e * u_e / lub.k_oil
+}
+
+/// The layers the layer rule of `settings` asks for at thermal loading `l_t` (module doc): 0
+/// below `layer_rule_loading` (or with the rule off), else `layer_rule_layers` refined
+/// 2n − 1 once per factor `layer_rule_ratio` beyond it (at most 101).
+pub fn rule_layers(settings: &TehlConfig, l_t: f64) -> usize {
+    let (start, ratio) = (settings.layer_rule_loading, settings.layer_rule_ratio);
+    if !(start > 0.0 && l_t >= start && ratio > 1.0) {
+        return 0;
+    }
+    let (mut layers, mut next) = (settings.layer_rule_layers, start * ratio);
+    while l_t >= next && layers < 101 {
+        layers = (2 * layers - 1).min(101);
+        next *= ratio;
+    }
+    layers
+}
+
+/// The first film of the ladder from `first` up to `max` with at least `need` layers, or its
+/// finest.
+pub fn first_film_with(first: usize, max: usize, need: usize) -> usize {
+    film_ladder(first, max)
+        .find(|&n| n >= need)
+        .unwrap_or_else(|| film_ladder(first, max).last().unwrap_or(first))
+}
 
 /// The film of the ladder after one of `layers` layers: 2·`layers` − 1 layers, at most
 /// `max`; None when that is no finer than `layers`.
@@ -39,5 +85,28 @@ pub fn on_film(settings: &TehlConfig, layers: usize, max: usize) -> TehlConfig {
         film_layers: layers,
         fallback_film_layers: finer_film(layers, max).unwrap_or(0),
         ..settings.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The defaults: nothing below L_T = 2, 21 layers from 2, 41 from 10, 81 from 50.
+    #[test]
+    fn rule_layers_step_by_the_ratio() {
+        let s = TehlConfig::default();
+        let got: Vec<usize> = [0.5, 1.99, 2.0, 9.9, 10.0, 49.0, 50.0]
+            .iter()
+            .map(|&l| rule_layers(&s, l))
+            .collect();
+        assert_eq!(got, [0, 0, 21, 21, 41, 41, 81]);
+        let off = TehlConfig {
+            layer_rule_loading: 0.0,
+            ..TehlConfig::default()
+        };
+        assert_eq!(rule_layers(&off, 1e3), 0);
+        assert_eq!(first_film_with(11, 41, 81), 41);
+        assert_eq!(first_film_with(11, 41, 21), 21);
     }
 }

@@ -91,7 +91,7 @@ pub mod thermal;
 
 pub use contact::{LineContact, PointContact};
 pub use coupling::ThermalProgress;
-pub use ladder::{film_ladder, finer_film, on_film};
+pub use ladder::{film_ladder, finer_film, first_film_with, on_film, rule_layers, thermal_loading};
 pub use line::{FilmProfiles, FilmSolution, LineSolver};
 pub use lubricant::Lubricant;
 pub use multigrid::CycleRecord;

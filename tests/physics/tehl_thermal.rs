@@ -169,3 +169,50 @@ fn the_studys_operating_points() {
         );
     }
 }
+
+/// The layer rule (`tehl/ladder.rs`): at 10 m/s, SR 0.5 (L_T = 2.7 ≥ `layer_rule_loading`) a
+/// cold thermal solve goes straight to the 21-layer film — the same solution as a solver
+/// built on 21 layers — and below the rule's loading (2.65 m/s) stays on 11; with the rule
+/// off the 10 m/s solve reaches 21 layers only through the failed 11-layer attempt (more
+/// temperature updates counted in all).
+#[test]
+fn the_layer_rule_starts_on_the_film_the_loading_asks_for() {
+    let lub = lubricant();
+    let c = contact(10.0, 0.5);
+    let mut ruled = LineSolver::new(&TehlConfig::default());
+    let f = ruled
+        .solve(&c, &lub, true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(f.nodes[1], 21, "{f:?}");
+    let on21 = TehlConfig {
+        film_layers: 21,
+        fallback_film_layers: 41,
+        ..TehlConfig::default()
+    };
+    let d = LineSolver::new(&on21)
+        .solve(&c, &lub, true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        (f.h_c_m, f.dt_flash_k, f.thermal_updates),
+        (d.h_c_m, d.dt_flash_k, d.thermal_updates)
+    );
+    let slow = ruled
+        .solve(&contact(2.65, 0.5), &lub, true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(slow.nodes[1], 11);
+    let off = TehlConfig {
+        layer_rule_loading: 0.0,
+        ..TehlConfig::default()
+    };
+    let mut unruled = LineSolver::new(&off);
+    let u = unruled
+        .solve(&c, &lub, true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(u.nodes[1], 21, "{u:?}");
+    assert!(
+        (u.h_c_m / f.h_c_m - 1.0).abs() < 1e-4,
+        "{} {}",
+        u.h_c_m,
+        f.h_c_m
+    );
+}
