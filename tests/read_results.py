@@ -9,13 +9,23 @@ import numpy as np
 
 path, layout, G, B, N = sys.argv[1], sys.argv[2], *map(int, sys.argv[3:6])
 f = h5py.File(path, "r")
-sizes = {"G": G, "B": B, "N": N, "M": 10, "2": 2, "10": 10}
-sizes["R"] = f["poincare"].shape[3]
+sizes = {"G": G, "B": B, "N": N, "M": 10, "2": 2, "3": 3, "4": 4, "10": 10}
+# a basin sweep's file (docs/results-layout.md): basin rows instead of the per-branch records
+basins = "basin_labels" in f
+if basins:
+    sizes["I"] = f["basin_labels"].shape[2]
+    sizes["C"] = f["basin_starts"].shape[1]
+    sizes["A"] = f["attractor_id"].shape[2]
+    sizes["P"] = f["attractor_poincare"].shape[3]
+else:
+    sizes["R"] = f["poincare"].shape[3]
 sizes["K"] = f["grid/values"].shape[1]
 sizes["Hk"] = f["coefficients/kbar_a"].shape[1]
 sizes["Hg"] = f["coefficients/gbar_a"].shape[1]
 sizes["U"] = int(f.attrs["units_total"])
-types = {"f64": np.float64, "u8": np.uint8, "u32": np.uint32, "u64": np.uint64, "str": object}
+types = {"f64": np.float64, "u8": np.uint8, "u32": np.uint32, "u64": np.uint64, "i32": np.int32,
+         "str": object}
+per_branch = {"/branch", "/poincare_index", "/floquet_index", "/re_im"}
 
 rows = re.findall(r"^\| `(/[^`]+)` \| (\w+) \| ([\w,]+) \| ([^\n]*)", open(layout).read(), re.M)
 assert len(rows) > 25, f"only {len(rows)} documented datasets parsed"
@@ -24,6 +34,11 @@ optional = "only with `dynamics.record.flash`"
 for name, typ, shape, meaning in rows:
     documented.add(name.lstrip("/"))
     if optional in meaning and name not in f:
+        continue
+    if ("only in a basin sweep" in meaning) != basins:
+        continue
+    if basins and (name in per_branch or set(shape.split(",")) & {"B", "R", "M"}):
+        assert name.lstrip("/") not in f, f"{name} in a basin sweep's file"
         continue
     d = f[name]
     want = tuple(sizes[s] for s in shape.split(","))
@@ -44,5 +59,9 @@ assert f.attrs["complete"] == 1
 labels = f["grid"].attrs["labels"]
 assert len(labels) == G and all(isinstance(s, str) for s in labels)
 assert np.all(np.diff(f["omega"][:]) > 0)
-assert np.all(f["class"][:] > 0), "every Ω classified"
+if basins:
+    assert np.all(f["basin_count"][:] == sizes["I"]), "every Ω merged"
+    assert np.all(f["basin_labels"][:] >= -3), "every initial condition labelled"
+else:
+    assert np.all(f["class"][:] > 0), "every Ω classified"
 print(f"ok: {len(rows)} datasets match docs/results-layout.md")

@@ -27,6 +27,31 @@ impl CellSet {
         )
     }
 
+    /// A set of side `side` holding the cells `cells` (as [`CellSet::cells`] lists them).
+    pub fn from_cells(side: f64, cells: &[[i64; 2]]) -> Self {
+        CellSet {
+            side,
+            cells: cells.iter().map(|c| (c[0], c[1])).collect(),
+        }
+    }
+
+    /// Side of a cell.
+    pub fn side(&self) -> f64 {
+        self.side
+    }
+
+    /// The recorded cells, sorted.
+    pub fn cells(&self) -> Vec<[i64; 2]> {
+        let mut v: Vec<[i64; 2]> = self.cells.iter().map(|&(i, j)| [i, j]).collect();
+        v.sort_unstable();
+        v
+    }
+
+    /// Record every cell of `other` (of the same side) too.
+    pub fn extend(&mut self, other: &CellSet) {
+        self.cells.extend(other.cells.iter().copied());
+    }
+
     /// Record the cell of `p`; a non-finite point is ignored.
     pub fn insert(&mut self, p: [f64; 2]) {
         if p[0].is_finite() && p[1].is_finite() {

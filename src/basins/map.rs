@@ -43,6 +43,10 @@ pub struct Attractor {
     pub fraction: f64,
     /// Standard error of the fraction, √(f(1 − f)/N) (binomial).
     pub fraction_error: f64,
+    /// The section cells it covers (grown by every run that ended on it), sorted: what the
+    /// merge of blocks matches another block's attractors against.
+    #[serde(skip)]
+    pub cells: Vec<[i64; 2]>,
 }
 
 /// The basins of one Ω.
@@ -113,6 +117,28 @@ pub fn map_basins(
     assemble(omega, &mapper.found(), &tracked)
 }
 
+/// [`map_basins`] on the calling thread, the starts in their order: the same labels, and a map
+/// that does not depend on timing at all (which run found an attractor, hence its record, is
+/// the first in order) — what a work unit of a basin sweep runs on its block.
+pub fn map_basins_in_order(
+    model: &Model,
+    settings: &OrbitSettings,
+    omega: f64,
+    rule: &BasinsConfig,
+    starts: &Starts,
+    tick: &dyn Fn(),
+) -> BasinMap {
+    let mapper = Mapper::new(model, settings, omega, rule);
+    let tracked: Vec<Tracked> = (0..starts.len())
+        .map(|i| {
+            let t = mapper.track(&starts.state(i));
+            tick();
+            t
+        })
+        .collect();
+    assemble(omega, &mapper.found(), &tracked)
+}
+
 /// The map from the runs: attractors renumbered canonically, fractions, costs.
 pub fn assemble(omega: f64, found: &[Found], tracked: &[Tracked]) -> BasinMap {
     let n = tracked.len() as u64;
@@ -122,7 +148,12 @@ pub fn assemble(omega: f64, found: &[Found], tracked: &[Tracked]) -> BasinMap {
             counts[id as usize] += 1;
         }
     }
-    let order = canonical_order(found, &counts);
+    let keys: Vec<OrderKey> = found
+        .iter()
+        .zip(&counts)
+        .map(|(f, &c)| OrderKey::new(c, f.orbit.class, f.orbit.period, &f.orbit.poincare))
+        .collect();
+    let order = canonical_order(&keys);
     let mut new_id = vec![0u32; found.len()];
     for (rank, &old) in order.iter().enumerate() {
         new_id[old] = rank as u32;
@@ -153,30 +184,49 @@ pub fn assemble(omega: f64, found: &[Found], tracked: &[Tracked]) -> BasinMap {
     }
 }
 
-/// Indices of `found` by decreasing basin, then class code, period and smallest p̄.
-fn canonical_order(found: &[Found], counts: &[u64]) -> Vec<usize> {
-    let min_p = |f: &Found| {
-        f.orbit
-            .poincare
-            .iter()
-            .map(|p| p[0])
-            .fold(f64::INFINITY, f64::min)
-    };
-    let mut order: Vec<usize> = (0..found.len()).collect();
+/// What orders the attractors of one Ω: basin size, class code, period, smallest p̄.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrderKey {
+    /// Initial conditions on it.
+    pub count: u64,
+    /// Class code.
+    pub class: u8,
+    /// Period.
+    pub period: u32,
+    /// Smallest p̄ of its section points.
+    pub min_p: f64,
+}
+
+impl OrderKey {
+    /// The key of an attractor with these section points.
+    pub fn new(count: u64, class: OrbitClass, period: u32, points: &[[f64; 2]]) -> Self {
+        OrderKey {
+            count,
+            class: class.code(),
+            period,
+            min_p: points.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min),
+        }
+    }
+}
+
+/// The canonical order of attractors by their keys (indices): decreasing basin, then class
+/// code, period and smallest p̄ — what gives ids 0, 1, … at one Ω.
+pub fn canonical_order(keys: &[OrderKey]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..keys.len()).collect();
     order.sort_by(|&a, &b| {
-        counts[b]
-            .cmp(&counts[a])
-            .then(
-                found[a]
-                    .orbit
-                    .class
-                    .code()
-                    .cmp(&found[b].orbit.class.code()),
-            )
-            .then(found[a].orbit.period.cmp(&found[b].orbit.period))
-            .then(min_p(&found[a]).total_cmp(&min_p(&found[b])))
+        let (a, b) = (&keys[a], &keys[b]);
+        b.count
+            .cmp(&a.count)
+            .then(a.class.cmp(&b.class))
+            .then(a.period.cmp(&b.period))
+            .then(a.min_p.total_cmp(&b.min_p))
     });
     order
+}
+
+/// Fraction and standard error of `count` of `n` initial conditions.
+pub fn fraction_of(count: u64, n: u64) -> (f64, f64) {
+    fraction(count, n)
 }
 
 fn summary(id: u32, f: &Found, count: u64, n: u64) -> Attractor {
@@ -202,5 +252,6 @@ fn summary(id: u32, f: &Found, count: u64, n: u64) -> Attractor {
         count,
         fraction,
         fraction_error,
+        cells: f.cells().cells(),
     }
 }

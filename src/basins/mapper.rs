@@ -227,7 +227,7 @@ impl<'a> Mapper<'a> {
         let Ok(mut known) = self.known.write() else {
             return Label::Failed;
         };
-        if let Some(a) = known.iter_mut().find(|a| same_attractor(a, &orbit)) {
+        if let Some(a) = known.iter_mut().find(|a| is_known(a, &orbit)) {
             for p in &orbit.poincare {
                 a.cells.insert(*p);
             }
@@ -279,24 +279,42 @@ fn lost(e: IntegrationError) -> Label {
     }
 }
 
-/// Whether `orbit` (a run to the end) is the known attractor `a`: both periodic of one
-/// period with every section point on `a`'s cells, or both aperiodic (quasi-periodic, chaotic
-/// or undetermined: finite records of one attractor may fall either side of the exponent
-/// threshold) with at least half of the points on them.
-fn same_attractor(a: &Found, orbit: &Orbit) -> bool {
-    let periodic = |o: &Orbit| o.class == OrbitClass::Periodic;
-    if periodic(&a.orbit) != periodic(orbit) {
+/// Whether `orbit` (a run to the end) is the known attractor `a` ([`same_attractor`]).
+fn is_known(a: &Found, orbit: &Orbit) -> bool {
+    same_attractor(
+        (a.orbit.class, a.orbit.period, &a.cells),
+        orbit.class,
+        orbit.period,
+        &orbit.poincare,
+    )
+}
+
+/// The identification rule: whether an attractor of class `class` and period `period` with
+/// section points `points` is the known attractor `known` (its class, period and cells): both
+/// periodic of one period with every section point on the known one's cells, or both
+/// aperiodic (quasi-periodic, chaotic or undetermined: finite records of one attractor may
+/// fall either side of the exponent threshold) with at least half of the points on them. The
+/// mapper applies it to a run's record, the merge of blocks ([`super::merge`]) to another
+/// block's attractor.
+pub fn same_attractor(
+    known: (OrbitClass, u32, &CellSet),
+    class: OrbitClass,
+    period: u32,
+    points: &[[f64; 2]],
+) -> bool {
+    let (k_class, k_period, cells) = known;
+    let periodic = class == OrbitClass::Periodic;
+    if (k_class == OrbitClass::Periodic) != periodic {
         return false;
     }
-    if periodic(orbit) && a.orbit.period != orbit.period {
+    if periodic && k_period != period {
         return false;
     }
-    let on = orbit.poincare.iter().filter(|p| a.cells.near(**p)).count();
-    let n = orbit.poincare.len().max(1);
-    if periodic(orbit) {
-        on == orbit.poincare.len()
+    let on = points.iter().filter(|p| cells.near(**p)).count();
+    if periodic {
+        on == points.len()
     } else {
-        2 * on >= n
+        2 * on >= points.len().max(1)
     }
 }
 

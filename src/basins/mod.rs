@@ -29,8 +29,12 @@
 pub mod cells;
 pub mod map;
 pub mod mapper;
+pub mod merge;
 pub mod starts;
 
-pub use map::{assemble, map_basins, Attractor, BasinMap, MAX_REPRESENTATIVE_POINTS};
+pub use map::{
+    assemble, map_basins, map_basins_in_order, Attractor, BasinMap, MAX_REPRESENTATIVE_POINTS,
+};
 pub use mapper::{Found, Label, Mapper, Tracked};
+pub use merge::{continue_ids, merge_blocks};
 pub use starts::Starts;

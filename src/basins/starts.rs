@@ -13,6 +13,8 @@ pub struct Starts {
     ranges: Vec<[f64; 2]>,
     points: Option<Vec<u64>>,
     count: u64,
+    /// Index in the whole set of this set's first start (a block of [`Starts::block`]).
+    offset: u64,
     seed: u64,
     base: [f64; 10],
 }
@@ -25,9 +27,28 @@ impl Starts {
             ranges: cfg.ranges.clone(),
             points: cfg.points.clone(),
             count: cfg.count(),
+            offset: 0,
             seed: cfg.seed,
             base,
         }
+    }
+
+    /// Starts `lo..hi` of this set (clamped to it) as a set of their own: start `i` of the
+    /// block is start `lo + i` of this one, drawn from its index in the whole set, so a block's
+    /// starts do not depend on how the set is cut.
+    pub fn block(&self, lo: u64, hi: u64) -> Starts {
+        let hi = hi.min(self.count);
+        let lo = lo.min(hi);
+        Starts {
+            offset: self.offset + lo,
+            count: hi - lo,
+            ..self.clone()
+        }
+    }
+
+    /// Index in the whole set of this set's first start (0 unless a block).
+    pub fn offset(&self) -> u64 {
+        self.offset
     }
 
     /// Number of initial conditions.
@@ -62,6 +83,7 @@ impl Starts {
     }
 
     fn coordinate(&self, i: u64, c: usize) -> f64 {
+        let i = i + self.offset;
         let [lo, hi] = self.ranges[c];
         let u = match &self.points {
             Some(p) => {
@@ -110,6 +132,20 @@ mod tests {
         assert_eq!(s.coordinates(20)[0], 1.0);
         let x = s.state(41);
         assert_eq!((x[0], x[5], x[1], x[9]), (-1.0, -1.9, 0.5, 0.5));
+    }
+
+    #[test]
+    fn a_block_holds_the_starts_of_its_indices_in_the_whole_set() {
+        for c in [cfg(Some(vec![7, 7]), None), cfg(None, Some(49))] {
+            let s = Starts::new(&c, [0.5; 10]);
+            let b = s.block(10, 20);
+            assert_eq!((b.len(), b.offset()), (10, 10));
+            for i in 0..10 {
+                assert_eq!(b.state(i), s.state(10 + i));
+            }
+            assert_eq!(s.block(40, 100).len(), 9, "clamped to the set");
+            assert_eq!(b.block(5, 7).state(0), s.state(15), "a block of a block");
+        }
     }
 
     #[test]

@@ -130,6 +130,12 @@ fn print_text(r: &report::Report, sens: Option<&[sensitivity::ParameterRow]>) {
             );
         }
     }
+    if !r.attractor_ranges.is_empty() {
+        print!(
+            "{}",
+            report::basins::text(&r.attractor_ranges, &r.attractor_events, false)
+        );
+    }
     if r.study.is_some() {
         println!("\nThe study's events:\n{}", markdown::study(r));
     }

@@ -31,7 +31,7 @@ pub struct SweepArgs {
     /// of two versions of the code are then mixed: only when you know they agree).
     #[arg(long, conflicts_with = "fresh")]
     allow_other_build: bool,
-    /// Do not draw the bifurcation figure.
+    /// Do not draw the bifurcation figure (a basin sweep's stacked basin fractions).
     #[arg(long)]
     no_plot: bool,
 }
@@ -48,6 +48,17 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let plan = Plan::new(&loaded)?;
     if let Some(n) = loaded.file.sweep.grid_note() {
         eprintln!("note: {n}");
+    }
+    if loaded.file.basins.is_some() {
+        eprintln!(
+            "note: [basins]: a basin sweep — every Ω from every initial condition of [basins], \
+             no up/down branches: sweep.mode and sweep.direction do not apply{}",
+            if loaded.file.dynamics.record.flash {
+                ", nor does dynamics.record.flash"
+            } else {
+                ""
+            }
+        );
     }
     let dir = super::results_dir(&out_dir(&args.out, &plan.name));
     let opts = RunOptions {
@@ -82,7 +93,12 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let r = reduce::reduce(&dir, &plan, reduce::ReduceOptions::default())?;
     super::reduce::say_rebuilt(&r);
     println!("results: {}", r.path.display());
-    if !args.no_plot {
+    if !args.no_plot && plan.is_basins() {
+        let png = dir.figure_path().with_file_name("basins.png");
+        let data = crate::io::basins::read_basins(&r.path)?;
+        crate::plot::basin_fractions::draw(&data, &plan.name, &png)?;
+        println!("figure: {}", png.display());
+    } else if !args.no_plot {
         let data = crate::io::results::read_bifurcation(&r.path)?;
         crate::plot::bifurcation::draw(&data, &dir.figure_path())?;
         println!("figure: {}", dir.figure_path().display());

@@ -49,6 +49,14 @@ pub struct BasinsConfig {
     pub early_stop: bool,
     /// |state component| above which a trajectory counts as diverged (default 1e3; > 0).
     pub divergence_bound: f64,
+    /// `gearsweep sweep`: initial conditions per work unit (default 1000; 1–10⁷). A unit is one
+    /// grid point, one segment of Ω points and one block of this many consecutive initial
+    /// conditions (indices of the whole set, so labels do not depend on the cut).
+    pub block: u64,
+    /// `gearsweep sweep`: largest distance in (p̄, p̄′) between the section points of two
+    /// attractors at neighbouring Ω (the Hausdorff distance of the two point sets) for them to
+    /// be one attractor continued, keeping its id (default 0.1; 1e-6–10).
+    pub match_distance: f64,
 }
 
 impl Default for BasinsConfig {
@@ -64,6 +72,8 @@ impl Default for BasinsConfig {
             probe_periods: 200,
             early_stop: true,
             divergence_bound: 1e3,
+            block: 1000,
+            match_distance: 0.1,
         }
     }
 }
@@ -104,7 +114,17 @@ impl BasinsConfig {
                 format!("must be at most 1000000, got {}", self.probe_periods),
             ));
         }
-        check_positive("basins.divergence_bound", self.divergence_bound)
+        check_positive("basins.divergence_bound", self.divergence_bound)?;
+        if !(1..=MAX_INITIAL_CONDITIONS).contains(&self.block) {
+            return Err(Invalid::new(
+                "basins.block",
+                format!(
+                    "must be between 1 and {MAX_INITIAL_CONDITIONS} initial conditions per unit, got {}",
+                    self.block
+                ),
+            ));
+        }
+        check_range("basins.match_distance", self.match_distance, 1e-6, 10.0, "")
     }
 
     fn validate_components(&self, one_dof: bool) -> Result<(), Invalid> {

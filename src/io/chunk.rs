@@ -1,7 +1,9 @@
 //! Chunk files: one HDF5 file per finished work unit, `chunks/unit-NNNNNN.h5`.
 //!
 //! Datasets (leading dimension = the unit's Ω points in integration order): `omega_index`
-//! (u32) and the per-Ω records of [`orbit_columns`]. Root attributes: `format`, `identity`
+//! (u32) and the per-Ω records of [`orbit_columns`] — or, for a unit of a basin sweep (root
+//! attribute `basins` = 1), the basin maps of its block of initial conditions
+//! ([`super::basins::chunk_columns`]). Root attributes: `format`, `identity`
 //! (the sweep's), `unit`, `grid`, `branch`, `points`, `coefficients_json`, run facts
 //! (`wall_seconds`, `host`, `threads`, `written_unix`, `build`), `checksum` (FNV-1a 64 over the
 //! identity, unit, grid, branch, coefficients and every dataset's name, shape and values) and
@@ -59,6 +61,10 @@ pub struct ChunkData {
     /// The flash temperature under the dynamic load of each Ω (`dynamics.record.flash`;
     /// empty when off), in the same order.
     pub flash: Vec<FlashRecord>,
+    /// The basin maps of a basin unit (`[basins]`), one per Ω of the unit, of its block of
+    /// initial conditions; empty otherwise. A basin chunk holds these instead of `orbits`
+    /// ([`super::basins::chunk_columns`]; root attribute `basins` = 1).
+    pub basins: Vec<crate::basins::BasinMap>,
     /// Run facts.
     pub facts: RunFacts,
 }
@@ -257,11 +263,17 @@ fn fill_chunk(file: &hdf5::File, data: &ChunkData, path: &Path) -> Result<(), Io
     let n = m.omega_index.len();
     let index = Column::new("omega_index", n, &[], Values::U32(m.omega_index.clone()));
     index.write(file, path)?;
-    let mut columns = orbit_columns(&data.orbits);
-    if !data.flash.is_empty() {
-        columns.extend(flash_columns(&data.flash));
-    }
-    attr_num(file, "flash", u8::from(!data.flash.is_empty()), path)?;
+    let columns = if data.basins.is_empty() {
+        let mut columns = orbit_columns(&data.orbits);
+        if !data.flash.is_empty() {
+            columns.extend(flash_columns(&data.flash));
+        }
+        attr_num(file, "flash", u8::from(!data.flash.is_empty()), path)?;
+        columns
+    } else {
+        attr_num(file, "basins", 1u8, path)?;
+        super::basins::chunk_columns(&data.basins)
+    };
     for c in &columns {
         c.write(file, path)?;
     }
@@ -331,7 +343,9 @@ pub fn read_chunk(path: &Path, expect: &ChunkMeta, omega: &[f64]) -> Result<Chun
     let n = meta.omega_index.len();
     let mut columns = Vec::new();
     let mut templates = orbit_columns(&[]);
-    if read_attr_num::<u8>(&file, "flash", path).unwrap_or(0) == 1 {
+    if read_attr_num::<u8>(&file, "basins", path).unwrap_or(0) == 1 {
+        templates = super::basins::chunk_templates();
+    } else if read_attr_num::<u8>(&file, "flash", path).unwrap_or(0) == 1 {
         templates.extend(flash_columns(&[]));
     }
     for template in templates {

@@ -17,6 +17,8 @@ pub enum Values {
     U32(Vec<u32>),
     /// 64-bit unsigned (missing 0).
     U64(Vec<u64>),
+    /// 32-bit signed (labels and ids; missing −1).
+    I32(Vec<i32>),
 }
 
 impl Values {
@@ -27,6 +29,7 @@ impl Values {
             Values::U8(v) => v.len(),
             Values::U32(v) => v.len(),
             Values::U64(v) => v.len(),
+            Values::I32(v) => v.len(),
         }
     }
 
@@ -42,6 +45,7 @@ impl Values {
             Values::U8(_) => Values::U8(vec![0; n]),
             Values::U32(_) => Values::U32(vec![0; n]),
             Values::U64(_) => Values::U64(vec![0; n]),
+            Values::I32(_) => Values::I32(vec![-1; n]),
         }
     }
 
@@ -60,6 +64,9 @@ impl Values {
             (Values::U64(d), Values::U64(s)) => {
                 d[dst_at..dst_at + len].copy_from_slice(&s[src_at..src_at + len])
             }
+            (Values::I32(d), Values::I32(s)) => {
+                d[dst_at..dst_at + len].copy_from_slice(&s[src_at..src_at + len])
+            }
             _ => panic!("column type mismatch in copy_from"),
         }
     }
@@ -76,6 +83,7 @@ impl Values {
             Values::U8(v) => fold(h, v),
             Values::U32(v) => v.iter().fold(h, |h, x| fold(h, &x.to_le_bytes())),
             Values::U64(v) => v.iter().fold(h, |h, x| fold(h, &x.to_le_bytes())),
+            Values::I32(v) => v.iter().fold(h, |h, x| fold(h, &x.to_le_bytes())),
         }
     }
 
@@ -86,6 +94,7 @@ impl Values {
             Values::U8(_) => "u8",
             Values::U32(_) => "u32",
             Values::U64(_) => "u64",
+            Values::I32(_) => "i32",
         }
     }
 }
@@ -145,6 +154,9 @@ impl Column {
             Values::U64(v) => b
                 .with_data(&ArrayD::from_shape_vec(shape, v.clone()).expect("shape"))
                 .create(self.name.as_str()),
+            Values::I32(v) => b
+                .with_data(&ArrayD::from_shape_vec(shape, v.clone()).expect("shape"))
+                .create(self.name.as_str()),
         };
         r.map(|_| ()).map_err(h5err(path))
     }
@@ -165,6 +177,7 @@ impl Column {
             Values::U8(_) => Values::U8(ds.read_raw::<u8>().map_err(h5err(path))?),
             Values::U32(_) => Values::U32(ds.read_raw::<u32>().map_err(h5err(path))?),
             Values::U64(_) => Values::U64(ds.read_raw::<u64>().map_err(h5err(path))?),
+            Values::I32(_) => Values::I32(ds.read_raw::<i32>().map_err(h5err(path))?),
         };
         Ok(Column {
             name: name.to_string(),
@@ -256,6 +269,7 @@ pub fn create_dataset(
         Values::U8(_) => build(group, name, 0u8, st),
         Values::U32(_) => build(group, name, 0u32, st),
         Values::U64(_) => build(group, name, 0u64, st),
+        Values::I32(_) => build(group, name, -1i32, st),
     }
     .map_err(h5err(path))
 }
@@ -287,6 +301,10 @@ pub fn write_block(
             &ndarray::ArrayViewD::from_shape(shape, v).expect("shape"),
             sel,
         ),
+        Values::I32(v) => ds.write_slice(
+            &ndarray::ArrayViewD::from_shape(shape, v).expect("shape"),
+            sel,
+        ),
     };
     r.map_err(h5err(path))
 }
@@ -315,6 +333,10 @@ pub fn read_block(
             let a: ArrayD<u64> = ds.read_slice(sel).map_err(h5err(path))?;
             Values::U64(a.into_raw_vec_and_offset().0)
         }
+        Values::I32(_) => {
+            let a: ArrayD<i32> = ds.read_slice(sel).map_err(h5err(path))?;
+            Values::I32(a.into_raw_vec_and_offset().0)
+        }
     })
 }
 
@@ -329,6 +351,7 @@ impl Values {
             Values::U8(v) => Values::U8(rev(v, row)),
             Values::U32(v) => Values::U32(rev(v, row)),
             Values::U64(v) => Values::U64(rev(v, row)),
+            Values::I32(v) => Values::I32(rev(v, row)),
         }
     }
 }

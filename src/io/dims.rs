@@ -64,30 +64,49 @@ pub fn attach_all(
     file: &hdf5::File,
     branches: &[String],
     grid_keys: &[String],
+    basin_components: &[String],
     path: &Path,
 ) -> Result<(), IoError> {
     let shape = |name: &str| -> Result<Vec<usize>, IoError> {
         Ok(file.dataset(name).map_err(h5err(path))?.shape())
     };
     let g = shape("grid/values")?[0];
-    let r = shape("poincare")?[3];
-    let m = shape("floquet")?[3];
     let hk = shape("coefficients/kbar_a")?[1];
     let hg = shape("coefficients/gbar_a")?[1];
     let text = |v: &[&str]| Coord::Text(v.iter().map(|s| s.to_string()).collect());
-    let scales = vec![
+    let orbit = file.link_exists("poincare");
+    let mut scales = vec![
         scale("omega", Coord::Existing),
         scale("grid_point", Coord::Index(g)),
-        scale("branch", Coord::Text(branches.to_vec())),
-        scale("poincare_index", Coord::Index(r)),
-        scale("floquet_index", Coord::Index(m)),
-        scale("poincare_var", text(&["p", "dp"])),
-        scale("re_im", text(&["re", "im"])),
+    ];
+    if orbit {
+        scales.extend([
+            scale("branch", Coord::Text(branches.to_vec())),
+            scale("poincare_index", Coord::Index(shape("poincare")?[3])),
+            scale("floquet_index", Coord::Index(shape("floquet")?[3])),
+        ]);
+    }
+    scales.push(scale("poincare_var", text(&["p", "dp"])));
+    if orbit {
+        scales.push(scale("re_im", text(&["re", "im"])));
+    }
+    scales.extend([
         scale("state", text(&STATE_NAMES)),
         scale("grid/key", Coord::Text(grid_keys.to_vec())),
         scale("coefficients/kbar_order", Coord::Index(hk)),
         scale("coefficients/gbar_order", Coord::Index(hg)),
-    ];
+    ]);
+    if file.link_exists("basin_labels") {
+        let a = shape("attractor_poincare")?;
+        scales.extend([
+            scale("start", Coord::Index(shape("basin_labels")?[2])),
+            scale("basin_component", Coord::Text(basin_components.to_vec())),
+            scale("attractor", Coord::Index(a[2])),
+            scale("attractor_point", Coord::Index(a[3])),
+            scale("outcome", text(&super::basins::OUTCOMES)),
+            scale("cost", text(&super::basins::COSTS)),
+        ]);
+    }
     for s in &scales {
         write_coord(file, s, path)?;
         mark_scale(file, &s.path, path)?;
@@ -103,7 +122,13 @@ pub fn attach_all(
 }
 
 /// The coordinates [`attach_all`] creates (besides `omega`, which it only marks).
-const CREATED: [&str; 10] = [
+const CREATED: [&str; 16] = [
+    "start",
+    "basin_component",
+    "attractor",
+    "attractor_point",
+    "outcome",
+    "cost",
     "grid_point",
     "branch",
     "poincare_index",
@@ -220,7 +245,7 @@ fn attachments(file: &hdf5::File, path: &Path) -> Result<Attachments, IoError> {
             continue;
         };
         let shape = ds.shape();
-        if shape.len() < 3 || is_scale(&ds) {
+        if shape.len() < 3 || is_scale(&ds) || is_basin_dataset(&name) {
             continue;
         }
         let mut dims: Vec<String> = lead.iter().map(|s| s.to_string()).collect();
@@ -239,6 +264,7 @@ fn attachments(file: &hdf5::File, path: &Path) -> Result<Attachments, IoError> {
         }
         out.push((name, dims));
     }
+    out.extend(basin_attachments(file));
     out.push((
         "grid/values".into(),
         vec!["grid_point".into(), "grid/key".into()],
@@ -268,6 +294,59 @@ fn attachments(file: &hdf5::File, path: &Path) -> Result<Attachments, IoError> {
         out.push((full, dims));
     }
     Ok(out)
+}
+
+/// A basin sweep's dataset (`basin_*`, `attractor_*`): dimensions of its own.
+fn is_basin_dataset(name: &str) -> bool {
+    name.starts_with("basin_") || name.starts_with("attractor_")
+}
+
+/// The dimensions of a basin sweep's datasets (none in another file).
+fn basin_attachments(file: &hdf5::File) -> Attachments {
+    let dims = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let per_attractor = [
+        "attractor_id",
+        "attractor_class",
+        "attractor_period",
+        "attractor_count",
+        "attractor_fraction",
+        "attractor_fraction_error",
+        "attractor_lle",
+        "attractor_floquet_max_abs",
+    ];
+    let mut out: Attachments = per_attractor
+        .iter()
+        .map(|n| (n.to_string(), dims(&["grid_point", "omega", "attractor"])))
+        .collect();
+    out.extend([
+        (
+            "basin_labels".into(),
+            dims(&["grid_point", "omega", "start"]),
+        ),
+        ("basin_count".into(), dims(&["grid_point", "omega"])),
+        (
+            "basin_outcomes".into(),
+            dims(&["grid_point", "omega", "outcome"]),
+        ),
+        ("basin_cost".into(), dims(&["grid_point", "omega", "cost"])),
+        ("basin_starts".into(), dims(&["start", "basin_component"])),
+        (
+            "attractor_poincare".into(),
+            dims(&[
+                "grid_point",
+                "omega",
+                "attractor",
+                "attractor_point",
+                "poincare_var",
+            ]),
+        ),
+        (
+            "attractor_state".into(),
+            dims(&["grid_point", "omega", "attractor", "state"]),
+        ),
+    ]);
+    out.retain(|(n, _)| file.link_exists(n));
+    out
 }
 
 fn is_scale(ds: &hdf5::Dataset) -> bool {

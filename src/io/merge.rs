@@ -67,6 +67,8 @@ pub struct ResultsWriter {
     /// A unit was added or forgotten since the file was opened.
     changed: bool,
     wall_seconds: f64,
+    /// A basin sweep's datasets, written by [`ResultsWriter::finish`].
+    basins: Option<super::basins::BasinResults>,
 }
 
 /// The record datasets' names, types and row shapes (the chunk columns but `omega`), the
@@ -92,7 +94,7 @@ fn templates(width: usize, flash: bool) -> Vec<(String, Values, Vec<usize>)> {
 fn element_bytes(v: &Values) -> usize {
     match v {
         Values::F64(_) | Values::U64(_) => 8,
-        Values::U32(_) => 4,
+        Values::U32(_) | Values::I32(_) => 4,
         Values::U8(_) => 1,
     }
 }
@@ -130,6 +132,7 @@ impl ResultsWriter {
             resumed: false,
             changed: true,
             wall_seconds: 0.0,
+            basins: None,
         };
         w.create_layout()?;
         Ok(w)
@@ -155,6 +158,7 @@ impl ResultsWriter {
             resumed: true,
             changed: false,
             wall_seconds: 0.0,
+            basins: None,
         };
         w.reopen_layout()?;
         Ok(Some(w))
@@ -172,10 +176,15 @@ impl ResultsWriter {
         ]
     }
 
-    /// Every record dataset, empty, and the static parts (attributes, Ω, the grid).
+    /// Every record dataset, empty (none in a basin sweep's file), and the static parts
+    /// (attributes, Ω, the grid).
     fn create_layout(&mut self) -> Result<(), IoError> {
         let (file, tmp, lead) = (self.file().clone(), self.tmp.clone(), self.lead());
-        for (name, like, row) in templates(self.header.poincare_width, self.header.flash) {
+        let records = match self.header.basins {
+            Some(_) => Vec::new(),
+            None => templates(self.header.poincare_width, self.header.flash),
+        };
+        for (name, like, row) in records {
             let st = storage(lead, &row, &like, name == "poincare");
             let ds = create_dataset(&file, &name, &like, &st, &tmp)?;
             self.records.push(Record { name, ds, row });
@@ -287,6 +296,21 @@ impl ResultsWriter {
         Ok(())
     }
 
+    /// Take unit `unit`'s validated basin chunk: its coefficients and facts (its maps go into
+    /// the basin datasets, [`ResultsWriter::set_basins`]).
+    pub fn add_basin_unit(&mut self, unit: usize, chunk: &ChunkRead) {
+        self.coefficients[chunk.meta.grid] = Some(chunk.coefficients.clone());
+        self.merged[unit] = true;
+        self.changed = true;
+        self.wall_seconds += chunk.wall_seconds;
+    }
+
+    /// The basin datasets to write (a basin sweep's file).
+    pub fn set_basins(&mut self, basins: super::basins::BasinResults) {
+        self.basins = Some(basins);
+        self.changed = true;
+    }
+
     /// The record dataset of column `c`, the Poincaré one widened to `c`'s record length.
     fn record_for(&mut self, c: &Column) -> Result<usize, IoError> {
         let tmp = self.tmp.clone();
@@ -381,8 +405,17 @@ impl ResultsWriter {
         Column::new("units_merged_mask", mask.len(), &[], Values::U8(mask)).write(&file, &tmp)?;
         self.write_coefficients(&file, &tmp)?;
         self.write_speed(&file, &tmp)?;
+        if let Some(b) = &self.basins {
+            for c in b.columns() {
+                if file.link_exists(&c.name) {
+                    file.unlink(&c.name).map_err(h5err(&tmp))?;
+                }
+                c.write(&file, &tmp)?;
+            }
+        }
         let h = &self.header;
-        super::dims::attach_all(&file, &h.branches, &h.grid_keys, &tmp)
+        let components = h.basins.as_deref().unwrap_or(&[]);
+        super::dims::attach_all(&file, &h.branches, &h.grid_keys, components, &tmp)
     }
 
     /// `/speed_rpm` [G, N]: the pinion speed of every Ω, n1 = Ω ω_n / z1 (MODEL.md §9, the

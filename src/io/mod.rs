@@ -11,6 +11,7 @@
 //! `io` sits below `sweep` in the chain (the sweep writes through it) and above `dynamics`
 //! and `mesh`, whose result types it stores.
 
+pub mod basins;
 pub mod chunk;
 pub mod columns;
 pub mod continuation;

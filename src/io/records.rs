@@ -1,7 +1,8 @@
 //! The per-Ω records of a `results.h5` read back whole (layout: `docs/results-layout.md`),
 //! with the axes and the resolved sweep of every grid point: what `gearsweep report` needs.
 //! Files written before a column existed read it as missing (`class_check`, `verification`
-//! 0).
+//! 0). A basin sweep's file reads with no branches and empty records (its basin datasets:
+//! [`super::basins::read_basins`]).
 
 use super::results::RESULTS_FORMAT;
 use super::{h5err, read_attr_num, read_attr_str, read_attr_str_list, IoError};
@@ -90,13 +91,25 @@ pub fn read_records(path: &Path) -> Result<Records, IoError> {
             message: format!("not a gearsweep results file (format {format:?})"),
         });
     }
+    // a basin sweep's file has no per-branch records: no branches, every record empty
+    let basins = file.link_exists("basin_labels");
+    let absent = |name: &str| basins && name != "omega";
     let f64s = |name: &str| -> Result<Vec<f64>, IoError> {
+        if absent(name) {
+            return Ok(Vec::new());
+        }
         file.dataset(name)
             .and_then(|d| d.read_raw::<f64>())
             .map_err(h5err(path))
     };
-    let u8s = |name: &str| file.dataset(name).and_then(|d| d.read_raw::<u8>());
-    let u32s = |name: &str| file.dataset(name).and_then(|d| d.read_raw::<u32>());
+    let u8s = |name: &str| match absent(name) {
+        true => Ok(Vec::new()),
+        false => file.dataset(name).and_then(|d| d.read_raw::<u8>()),
+    };
+    let u32s = |name: &str| match absent(name) {
+        true => Ok(Vec::new()),
+        false => file.dataset(name).and_then(|d| d.read_raw::<u32>()),
+    };
     let optional = |name: &str| -> Result<Vec<f64>, IoError> {
         if file.link_exists(name) {
             f64s(name)
@@ -108,6 +121,9 @@ pub fn read_records(path: &Path) -> Result<Records, IoError> {
     let n = class.len();
     let grid = file.group("grid").map_err(h5err(path))?;
     let trailing = |name: &str| -> Result<usize, IoError> {
+        if absent(name) {
+            return Ok(0);
+        }
         let s = file.dataset(name).map_err(h5err(path))?.shape();
         Ok(s.get(3).copied().unwrap_or(0))
     };
@@ -116,7 +132,10 @@ pub fn read_records(path: &Path) -> Result<Records, IoError> {
         name: read_attr_str(&file, "sweep_name", path)?,
         overrides: read_attr_str_list(&file, "overrides", path)?,
         omega: f64s("omega")?,
-        branches: read_attr_str_list(&file, "branches", path)?,
+        branches: match basins {
+            true => Vec::new(),
+            false => read_attr_str_list(&file, "branches", path)?,
+        },
         grid_keys: read_attr_str_list(&file, "grid_keys", path)?,
         grid_labels: read_attr_str_list(&grid, "labels", path)?,
         resolved_json: read_attr_str_list(&grid, "resolved_json", path)?,

@@ -53,6 +53,9 @@ pub struct ResultsHeader {
     pub flash: bool,
     /// Pinion teeth z1 of each grid point (the physical speed of Ω, `/speed_rpm`) [G].
     pub teeth_pinion: Vec<u32>,
+    /// A basin sweep's spanned components (`basins.components`), None otherwise: its file has
+    /// the basin datasets ([`super::basins::BasinResults`]) instead of the per-branch records.
+    pub basins: Option<Vec<String>>,
 }
 
 /// What a results file says about its merge.

@@ -55,10 +55,10 @@ fn legend_text(m: &BasinMap, label: i32) -> String {
         -1 => format!("diverged {}", share(m.diverged)),
         -2 => format!("failed {}", share(m.failed)),
         -3 => format!("unsettled {}", share(m.unsettled)),
-        id => {
-            let a = &m.attractors[id as usize];
-            format!("attractor {id}: {} {}", a.label, share(a.count))
-        }
+        id => match m.attractors.iter().find(|a| a.id as i32 == id) {
+            Some(a) => format!("attractor {id}: {} {}", a.label, share(a.count)),
+            None => format!("attractor {id}"),
+        },
     }
 }
 

@@ -2,6 +2,7 @@
 //! and one file per figure. The font is registered from bytes so no system font library is
 //! needed.
 
+pub mod basin_fractions;
 pub mod basins;
 pub mod bifurcation;
 pub mod chain;

@@ -297,6 +297,10 @@ pub fn full(r: &Report) -> String {
         s += "\nScuffing risk under the dynamic load (MODEL.md §13): the Ω ranges whose safety factor (T_s − T0)/(T_c − T0) is below the threshold:\n\n";
         s += &scuffing(r);
     }
+    if !r.attractor_ranges.is_empty() {
+        s += "\nThe attractors of the basin sweep: per Ω range the coexisting attractors (ids kept across Ω) and the range of their basin fractions, then their births, deaths and class changes:\n";
+        s += &super::basins::text(&r.attractor_ranges, &r.attractor_events, true);
+    }
     s
 }
 

@@ -9,6 +9,7 @@
 //! Sits above `sweep`/`io` (it reads `results.h5` through [`crate::io::records`]) and below
 //! `plot`/`cli`.
 
+pub mod basins;
 pub mod events;
 pub mod markdown;
 pub mod ranges;
@@ -155,6 +156,16 @@ pub struct Report {
     /// `dynamics.record.flash`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub flash: Vec<scuffing::FlashExtremes>,
+    /// Every attractor at every (grid point, Ω) of a basin sweep (`[basins]`), its id kept
+    /// across Ω.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub attractors: Vec<basins::AttractorEntry>,
+    /// Births, deaths and class changes of a basin sweep's attractors along Ω.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub attractor_events: Vec<basins::AttractorEvent>,
+    /// The Ω ranges over which a basin sweep's attractors are the same, with their fractions.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub attractor_ranges: Vec<basins::AttractorRange>,
     /// Orbit runs spent refining.
     pub probes: usize,
     /// Refinement tolerance in Ω (0 when not refined).
@@ -490,7 +501,17 @@ pub fn build(paths: &[PathBuf], opts: &ReportOptions) -> Result<Report, ReportEr
     let table = table::table(&columns, &events, &labels);
     let scuffing = inputs.iter().flat_map(scuffing_of).collect();
     let flash = inputs.iter().flat_map(flash_of).collect();
+    let mut b = basins::BasinReport::default();
+    for (p, i) in paths.iter().zip(&inputs) {
+        let r = basins::basin_report(&results_file(p), &i.name)?;
+        b.entries.extend(r.entries);
+        b.events.extend(r.events);
+        b.ranges.extend(r.ranges);
+    }
     Ok(Report {
+        attractors: b.entries,
+        attractor_events: b.events,
+        attractor_ranges: b.ranges,
         scuffing,
         flash,
         sources: inputs.iter().map(summary).collect(),

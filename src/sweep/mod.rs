@@ -10,6 +10,7 @@
 pub mod dir;
 pub mod plan;
 pub mod reduce;
+mod reduce_basins;
 pub mod slurm;
 pub mod worker;
 
@@ -268,10 +269,7 @@ pub fn run(
 pub fn check_disk(dir: &ResultsDir, plan: &Plan, todo: &[usize]) -> Result<(), SweepError> {
     let needed: u64 = todo
         .iter()
-        .map(|&u| {
-            let unit = &plan.units[u];
-            plan::bytes_per_point(plan.sweep_for_grid(unit.grid)) * unit.omega_index.len() as u64
-        })
+        .map(|&u| plan.unit_bytes(u))
         .sum::<u64>()
         .saturating_mul(2);
     match crate::durable::free_bytes(&dir.root) {

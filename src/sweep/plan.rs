@@ -9,8 +9,13 @@
 //! it; the first Ω of every unit starts from the configured initial state, so a unit never
 //! depends on another (set `segment_len` to the number of Ω points for one unbroken
 //! continuation per branch).
+//!
+//! A basin sweep (`[basins]`) has one branch, `basins`: no up or down, every initial condition
+//! is its own start (`sweep.mode` and `sweep.direction` do not apply). Its unit is one grid
+//! point, one segment of Ω points (increasing) and one block of `basins.block` consecutive
+//! initial conditions (`Unit::starts`, indices of the whole set).
 
-use crate::config::{self, ConfigError, Direction, Loaded, SweepFile, SweepMode};
+use crate::config::{self, BasinsConfig, ConfigError, Direction, Loaded, SweepFile, SweepMode};
 use serde::{Deserialize, Serialize};
 
 /// A branch of the sweep.
@@ -23,6 +28,8 @@ pub enum Branch {
     Up,
     /// Continuation with decreasing Ω.
     Down,
+    /// A basin sweep (`[basins]`): every Ω from every initial condition of a block.
+    Basins,
 }
 
 impl Branch {
@@ -32,12 +39,13 @@ impl Branch {
             Branch::Independent => "independent",
             Branch::Up => "up",
             Branch::Down => "down",
+            Branch::Basins => "basins",
         }
     }
 
     /// True for continuation branches.
     pub fn is_continuation(self) -> bool {
-        !matches!(self, Branch::Independent)
+        matches!(self, Branch::Up | Branch::Down)
     }
 }
 
@@ -52,6 +60,10 @@ pub struct Unit {
     pub branch: usize,
     /// Ω indices in integration order.
     pub omega_index: Vec<u32>,
+    /// A basin unit's block of initial conditions: indices `lo..hi` of the whole set of
+    /// `[basins]` (None in every other sweep).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub starts: Option<[u64; 2]>,
 }
 
 /// Errors planning a sweep.
@@ -70,6 +82,9 @@ pub enum PlanError {
     /// The sweep is too large to plan or to store.
     #[error("{0}")]
     TooLarge(String),
+    /// A `[grid]` key that a basin sweep cannot vary.
+    #[error("{0}")]
+    Basins(String),
     /// The sweep text stored in a plan file no longer reads.
     #[error(transparent)]
     Config(#[from] ConfigError),
@@ -166,6 +181,14 @@ impl Plan {
     pub fn with_build(loaded: &Loaded, build: String) -> Result<Plan, PlanError> {
         let sweep = &loaded.file;
         let (grid_keys, values) = grid_points(&sweep.grid);
+        if let Some(k) = grid_keys.iter().find(|k| k.starts_with("basins.")) {
+            if sweep.basins.is_some() {
+                return Err(PlanError::Basins(format!(
+                    "grid key {k:?}: a basin sweep has one set of initial conditions and one \
+                     identification rule for every grid point; set [basins] keys outside [grid]"
+                )));
+            }
+        }
         let grid = values
             .into_iter()
             .enumerate()
@@ -175,7 +198,10 @@ impl Plan {
         let n_omega = sweep.sweep.points();
         check_size(grid.len(), branches.len(), n_omega, &grid)?;
         let omega: Vec<f64> = (0..n_omega).map(|i| sweep.sweep.omega(i)).collect();
-        let units = cut_units(grid.len(), &branches, n_omega, sweep.sweep.segment_len);
+        let units = match &sweep.basins {
+            Some(b) => cut_basin_units(grid.len(), n_omega, sweep.sweep.segment_len, b),
+            None => cut_units(grid.len(), &branches, n_omega, sweep.sweep.segment_len),
+        };
         Ok(Plan {
             name: sweep.name.clone(),
             version: env!("CARGO_PKG_VERSION").to_string(),
@@ -225,9 +251,25 @@ impl Plan {
     pub fn estimated_bytes(&self) -> u64 {
         self.units
             .iter()
-            .map(|u| bytes_per_point(self.sweep_for_grid(u.grid)) * u.omega_index.len() as u64)
+            .map(|u| self.unit_bytes(u.index))
             .sum::<u64>()
             .saturating_mul(2)
+    }
+
+    /// Bytes unit `unit`'s chunk takes, uncompressed ([`bytes_per_point`] per Ω; a basin
+    /// unit's labels and a few attractors per Ω).
+    pub fn unit_bytes(&self, unit: usize) -> u64 {
+        let u = &self.units[unit];
+        let per = match u.starts {
+            Some([lo, hi]) => 4 * (hi - lo) + 4 * bytes_per_point(self.sweep_for_grid(u.grid)),
+            None => bytes_per_point(self.sweep_for_grid(u.grid)),
+        };
+        per * u.omega_index.len() as u64
+    }
+
+    /// Whether this is a basin sweep (`[basins]`: units of blocks of initial conditions).
+    pub fn is_basins(&self) -> bool {
+        self.branches == [Branch::Basins]
     }
 }
 
@@ -331,6 +373,9 @@ fn grid_points(grid: &toml::Table) -> (Vec<String>, Vec<Vec<toml::Value>>) {
 }
 
 fn branches(sweep: &SweepFile) -> Vec<Branch> {
+    if sweep.basins.is_some() {
+        return vec![Branch::Basins];
+    }
     match (sweep.sweep.mode, sweep.sweep.direction) {
         (SweepMode::Independent, _) => vec![Branch::Independent],
         (SweepMode::Continuation | SweepMode::Shooting, Direction::Up) => vec![Branch::Up],
@@ -356,6 +401,30 @@ fn cut_units(n_grid: usize, branches: &[Branch], n_omega: usize, len: usize) -> 
                     grid,
                     branch: b,
                     omega_index: seg.to_vec(),
+                    starts: None,
+                });
+            }
+        }
+    }
+    units
+}
+
+/// A basin sweep's units: every grid point, every segment of at most `len` Ω points (in
+/// increasing Ω), every block of `basins.block` initial conditions, in that order (the block
+/// fastest).
+fn cut_basin_units(n_grid: usize, n_omega: usize, len: usize, b: &BasinsConfig) -> Vec<Unit> {
+    let (count, block) = (b.count(), b.block.max(1));
+    let order: Vec<u32> = (0..n_omega as u32).collect();
+    let mut units = Vec::new();
+    for grid in 0..n_grid {
+        for seg in order.chunks(len) {
+            for lo in (0..count).step_by(block as usize) {
+                units.push(Unit {
+                    index: units.len(),
+                    grid,
+                    branch: 0,
+                    omega_index: seg.to_vec(),
+                    starts: Some([lo, (lo + block).min(count)]),
                 });
             }
         }
@@ -432,6 +501,27 @@ mod tests {
             .iter()
             .zip(&back.omega)
             .all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    #[test]
+    fn a_basin_sweep_cuts_segments_by_blocks_of_initial_conditions() {
+        let p = Plan::new(&loaded(
+            "name = \"a\"\n[sweep]\nomega_min = 0.5\nomega_max = 0.8\nsegment_len = 16\n\
+             direction = \"both\"\n[basins]\npoints = [41, 41]\nblock = 1000\n",
+        ))
+        .unwrap();
+        assert!(p.is_basins());
+        assert_eq!(p.branches, vec![Branch::Basins]);
+        // 31 Ω in 2 segments, 1681 starts in 2 blocks
+        assert_eq!(p.units.len(), 4);
+        assert_eq!(p.units[0].starts, Some([0, 1000]));
+        assert_eq!(p.units[1].starts, Some([1000, 1681]));
+        assert_eq!(p.units[1].omega_index, p.units[0].omega_index);
+        assert_eq!(p.units[2].omega_index[0], 16);
+        let back: Plan = serde_json::from_str(&serde_json::to_string(&p).unwrap()).unwrap();
+        assert_eq!(back, p);
+        let plain = Plan::new(&loaded("name = \"a\"")).unwrap();
+        assert!(!serde_json::to_string(&plain).unwrap().contains("starts"));
     }
 
     #[test]

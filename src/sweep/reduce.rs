@@ -49,6 +49,9 @@ pub fn reduce(
     let _reducer = dir.lock_reducer()?;
     dir.remove_stale_result_temps();
     let path = dir.results_path();
+    if plan.is_basins() {
+        return super::reduce_basins::reduce_basins(dir, plan, opts.partial, path);
+    }
     let mut rebuilt = None;
     let previous = if opts.full {
         None
@@ -133,7 +136,7 @@ pub fn reasons(skipped: &[(usize, String)]) -> String {
 
 /// The results header of a plan: axes, labels, resolved parameters (from the plan's grid
 /// points, as planned).
-fn header(plan: &Plan) -> ResultsHeader {
+pub(super) fn header(plan: &Plan) -> ResultsHeader {
     ResultsHeader {
         name: plan.name.clone(),
         identity: plan.identity.clone(),
@@ -164,5 +167,10 @@ fn header(plan: &Plan) -> ResultsHeader {
             .map(|p| p.sweep.dynamics.record.recorded_periods as usize)
             .max()
             .unwrap_or(0),
+        basins: plan
+            .is_basins()
+            .then(|| plan.grid[0].sweep.basins.as_ref())
+            .flatten()
+            .map(|b| b.components.clone()),
     }
 }

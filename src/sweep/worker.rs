@@ -1,6 +1,7 @@
 //! One work unit: every Ω of its segment, with the model of its grid point (built once per
 //! grid point and borrowed by all its units) — in parallel for an independent unit, in
-//! order for a continuation unit (each Ω starts from the final state of the one before).
+//! order for a continuation unit (each Ω starts from the final state of the one before); a
+//! basin unit maps its block of initial conditions at every Ω of its segment.
 
 use super::plan::Plan;
 use crate::config::SweepFile;
@@ -116,19 +117,65 @@ pub fn run_unit(
 ) -> ChunkData {
     let start = Instant::now();
     let u = &plan.units[unit];
-    let continuation = plan.branches[u.branch].is_continuation();
-    let orbits = run_segment(model, &u.omega_index, continuation, on_point);
-    let flash = model.flash_all(&orbits);
+    let (orbits, flash, basins) = match u.starts {
+        Some(block) => (
+            Vec::new(),
+            Vec::new(),
+            run_basins(model, &u.omega_index, block, on_point),
+        ),
+        None => {
+            let continuation = plan.branches[u.branch].is_continuation();
+            let orbits = run_segment(model, &u.omega_index, continuation, on_point);
+            let flash = model.flash_all(&orbits);
+            (orbits, flash, Vec::new())
+        }
+    };
     ChunkData {
         meta: ResultsDir::expected_meta(plan, unit),
         coefficients: model.coefficients.clone(),
         orbits,
         flash,
+        basins,
         facts: RunFacts {
             wall_seconds: start.elapsed().as_secs_f64(),
             threads: rayon::current_num_threads(),
         },
     }
+}
+
+/// The basin maps of a basin unit: every Ω of its segment, its block `[lo, hi)` of the
+/// `[basins]` initial conditions mapped in order on this thread
+/// ([`crate::basins::map_basins_in_order`]: the chunk does not depend on timing; units run in
+/// parallel).
+fn run_basins(
+    model: &GridModel,
+    indices: &[u32],
+    block: [u64; 2],
+    on_point: &(dyn Fn() + Sync),
+) -> Vec<crate::basins::BasinMap> {
+    let rule = model
+        .sweep
+        .basins
+        .as_ref()
+        .expect("a basin unit's grid point has [basins]");
+    let starts = crate::basins::Starts::new(rule, initial_state(&model.sweep.dynamics))
+        .block(block[0], block[1]);
+    indices
+        .iter()
+        .map(|&i| {
+            let omega = model.sweep.sweep.omega(i as usize);
+            let m = crate::basins::map_basins_in_order(
+                &model.model_at(omega),
+                &model.settings,
+                omega,
+                rule,
+                &starts,
+                &|| {},
+            );
+            on_point();
+            m
+        })
+        .collect()
 }
 
 /// Every Ω of a segment. Ω comes from its index and the grid point's own `[sweep]` table

@@ -27,10 +27,14 @@ fn model_file(
     write_file(dir, &format!("m-{f_m}-{}-{direction}.toml", omega.0), &text)
 }
 
-/// The section points of every branch at Ω = `omega` of a sweep of `file`: (class, period,
+/// The section points of every branch at Ω = `omega` of a sweep of `file` without its
+/// `[basins]` table (an up/down sweep; with it, the sweep is a basin sweep): (class, period,
 /// the last `period` points) per branch.
 fn sweep_points(file: &str, out: &std::path::Path, omega: f64) -> Vec<(u8, u32, Vec<[f64; 2]>)> {
-    run_ok(&["sweep", file, "--out", out.to_str().unwrap(), "--no-plot"]);
+    let text = std::fs::read_to_string(file).unwrap();
+    let plain = format!("{}-plain.toml", file.trim_end_matches(".toml"));
+    std::fs::write(&plain, text.split("[basins]").next().unwrap()).unwrap();
+    run_ok(&["sweep", &plain, "--out", out.to_str().unwrap(), "--no-plot"]);
     let f = hdf5::File::open(results_of(out)).unwrap();
     let om = f.dataset("omega").unwrap().read_raw::<f64>().unwrap();
     let k = om.iter().position(|w| (w - omega).abs() < 1e-9).unwrap();
@@ -295,4 +299,326 @@ fn the_basin_map_figure_is_drawn_for_a_grid_and_refused_for_samples() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("grid of two components"));
+}
+
+// ---- the basin sweep: `gearsweep sweep` with [basins] ----
+
+/// sweeps/basins-seed.toml at one f_m, 7 × 7, Ω 0.60–0.66 (inside and around the low
+/// hysteresis loop), `block` initial conditions per unit.
+fn basin_sweep_file(dir: &std::path::Path, block: u32) -> String {
+    let seed = std::fs::read_to_string(format!(
+        "{}/sweeps/basins-seed.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let text = seed
+        .replace("omega_min = 0.50", "omega_min = 0.60")
+        .replace("omega_max = 0.80", "omega_max = 0.66")
+        .replace(
+            "points = [41, 41]",
+            &format!("points = [7, 7]\nblock = {block}"),
+        )
+        .replace(
+            "\"dynamics.f_m\" = [0.05, 0.10]",
+            "\"dynamics.f_m\" = [0.05]",
+        );
+    assert!(
+        text.contains("block = ") && text.contains("[0.05]"),
+        "{text}"
+    );
+    write_file(dir, &format!("basins-{block}.toml"), &text)
+}
+
+fn stdout(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stdout).to_string()
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).to_string()
+}
+
+fn basin_sweep(file: &str, out: &std::path::Path) {
+    run_ok(&["sweep", file, "--out", out.to_str().unwrap(), "--no-plot"]);
+}
+
+fn i32s(f: &hdf5::File, name: &str) -> Vec<i32> {
+    f.dataset(name).unwrap().read_raw::<i32>().unwrap()
+}
+
+fn f64s(f: &hdf5::File, name: &str) -> Vec<f64> {
+    f.dataset(name).unwrap().read_raw::<f64>().unwrap()
+}
+
+/// The merged map of the sweep at Ω index `k` against the one-Ω command's map of the same
+/// starts: the same attractors (class, section points to 1e-6, counts and fractions exactly)
+/// and the same label for every initial condition, up to the renaming of ids (the sweep's are
+/// kept across Ω).
+fn same_as_one_omega(f: &hdf5::File, k: usize, one: &Value) {
+    let labels = f.dataset("basin_labels").unwrap();
+    let (n, i_w) = (labels.shape()[1], labels.shape()[2]);
+    let a_w = f.dataset("attractor_id").unwrap().shape()[2];
+    let p_w = f.dataset("attractor_poincare").unwrap().shape()[3];
+    let (lab, ids, frac, pts) = (
+        i32s(f, "basin_labels"),
+        i32s(f, "attractor_id"),
+        f64s(f, "attractor_fraction"),
+        f64s(f, "attractor_poincare"),
+    );
+    let _ = n;
+    let atts = one["attractors"].as_array().unwrap();
+    let mine: Vec<usize> = (0..a_w).filter(|&j| ids[k * a_w + j] >= 0).collect();
+    assert_eq!(mine.len(), atts.len(), "attractors at Ω index {k}");
+    let mut rename = std::collections::HashMap::new();
+    for &j in &mine {
+        let at = k * a_w + j;
+        let p: Vec<[f64; 2]> = (0..p_w)
+            .map(|q| [pts[(at * p_w + q) * 2], pts[(at * p_w + q) * 2 + 1]])
+            .filter(|p| p[0].is_finite())
+            .collect();
+        let a = attractor_at(one, &p);
+        assert_eq!(
+            frac[at],
+            a["fraction"].as_f64().unwrap(),
+            "fraction of {p:?}"
+        );
+        rename.insert(ids[at], a["id"].as_i64().unwrap() as i32);
+    }
+    let expect: Vec<i32> = one["labels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_i64().unwrap() as i32)
+        .collect();
+    let got: Vec<i32> = lab[k * i_w..(k + 1) * i_w]
+        .iter()
+        .map(|&l| if l >= 0 { rename[&l] } else { l })
+        .collect();
+    assert_eq!(got, expect, "labels at Ω index {k}");
+}
+
+#[test]
+fn a_basin_sweep_merges_its_blocks_into_the_one_omega_map_whatever_the_block_size() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (small, whole) = (
+        basin_sweep_file(tmp.path(), 10),
+        basin_sweep_file(tmp.path(), 49),
+    );
+    let (a, b) = (tmp.path().join("b10"), tmp.path().join("b49"));
+    basin_sweep(&small, &a);
+    basin_sweep(&whole, &b);
+    let plan: Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(
+        plan["units"].as_array().unwrap().len(),
+        5,
+        "7 Ω, 5 blocks of at most 10"
+    );
+    assert_eq!(plan["branches"], serde_json::json!(["basins"]));
+    let (fa, fb) = (
+        hdf5::File::open(results_of(&a)).unwrap(),
+        hdf5::File::open(results_of(&b)).unwrap(),
+    );
+    for name in ["basin_labels", "attractor_id"] {
+        assert_eq!(
+            i32s(&fa, name),
+            i32s(&fb, name),
+            "{name}: blocks of 10 vs one block"
+        );
+    }
+    let bits = |f: &hdf5::File| -> Vec<u64> {
+        f64s(f, "attractor_fraction")
+            .iter()
+            .map(|v| v.to_bits())
+            .collect()
+    };
+    assert_eq!(bits(&fa), bits(&fb), "fractions: blocks of 10 vs one block");
+    assert!(
+        !fa.link_exists("class"),
+        "a basin sweep has no per-branch records"
+    );
+    let omega = f64s(&fa, "omega");
+    for w in [0.61, 0.63, 0.65] {
+        let k = omega.iter().position(|o| (o - w).abs() < 1e-9).unwrap();
+        same_as_one_omega(&fa, k, &basins(&small, w, &["--point", "0"]));
+    }
+    // ids across Ω: two attractors coexist at 0.62–0.64; the one alone below the loop keeps
+    // its id up to its death and the other one is born at 0.62 with a new id
+    let ids = i32s(&fa, "attractor_id");
+    let a_w = fa.dataset("attractor_id").unwrap().shape()[2];
+    let at = |k: usize| -> Vec<i32> {
+        let mut v: Vec<i32> = ids[k * a_w..(k + 1) * a_w]
+            .iter()
+            .copied()
+            .filter(|&i| i >= 0)
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(
+        (at(0), at(1), at(2), at(4)),
+        (vec![0], vec![0], vec![0, 1], vec![0, 1])
+    );
+    assert_eq!((at(5), at(6)), (vec![1], vec![1]));
+    // the report: one entry per (grid point, Ω, attractor), births and deaths
+    let r: Value =
+        serde_json::from_slice(&run_ok(&["report", a.to_str().unwrap(), "--json"]).stdout).unwrap();
+    let entries = r["attractors"].as_array().unwrap();
+    assert_eq!(entries.len(), 1 + 1 + 2 + 2 + 2 + 1 + 1);
+    for e in entries {
+        for key in [
+            "grid_point",
+            "omega",
+            "id",
+            "class",
+            "period",
+            "fraction",
+            "fraction_error",
+            "poincare",
+        ] {
+            assert!(!e[key].is_null(), "{key} in {e}");
+        }
+        assert_eq!(e["class"], "P-1");
+        assert_eq!(e["poincare"].as_array().unwrap().len(), 1);
+    }
+    let kinds: Vec<(String, i64, f64)> = r["attractor_events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e["kind"].as_str().unwrap().to_string(),
+                e["id"].as_i64().unwrap(),
+                e["omega"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        kinds,
+        vec![("born".into(), 1, 0.62), ("died".into(), 0, 0.65)]
+    );
+    let text = stdout(&run_ok(&["report", a.to_str().unwrap()]));
+    assert!(
+        text.contains("attractor 1 (P-1) born at Ω 0.6200, basin fraction"),
+        "{text}"
+    );
+    assert!(text.contains("Ω 0.6200–0.6400 (3 Ω): 0 P-1"), "{text}");
+}
+
+#[test]
+fn the_basin_figures_are_drawn_stacked_over_omega_and_as_the_map_at_one_omega() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = basin_sweep_file(tmp.path(), 25);
+    let out = tmp.path().join("r");
+    let o = run_ok(&["sweep", &file, "--out", out.to_str().unwrap()]);
+    assert!(stdout(&o).contains("basins.png"));
+    assert!(
+        stderr(&o).contains("sweep.mode and sweep.direction do not apply"),
+        "{}",
+        stderr(&o)
+    );
+    let stacked = std::fs::read(out.join("basins.png")).unwrap();
+    assert!(stacked.starts_with(b"\x89PNG") && stacked.len() > 10_000);
+    let png = tmp.path().join("map.png");
+    let d = out.to_str().unwrap();
+    run_ok(&[
+        "plot",
+        d,
+        "--basins",
+        "--omega",
+        "0.63",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(std::fs::read(&png).unwrap().len() > 10_000);
+    let again = tmp.path().join("again.png");
+    run_ok(&["plot", d, "--basins", "--out", again.to_str().unwrap()]);
+    assert_eq!(std::fs::read(&again).unwrap(), stacked, "the same figure");
+    let bad = gearsweep()
+        .args(["plot", d, "--basins", "--omega", "0.63", "--point", "3"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn a_basin_sweep_s_results_match_the_documented_layout_and_open_in_xarray() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = basin_sweep_file(tmp.path(), 30);
+    let out = tmp.path().join("r");
+    basin_sweep(&file, &out);
+    let results = results_of(&out);
+    if python_with("h5py, numpy") {
+        python_script_ok(
+            "read_results.py",
+            &[results.to_str().unwrap(), &layout_doc(), "1", "1", "7"],
+        );
+    }
+    if python_with("xarray, h5netcdf, h5py") {
+        python_script_ok(
+            "read_basins_xarray.py",
+            &[results.to_str().unwrap(), "1", "7", "49"],
+        );
+    }
+}
+
+/// A basin sweep killed at a few instants of its run (SIGKILL, SIGTERM) and right after it
+/// commits a unit, then resumed: the same results.h5, dataset for dataset, as an
+/// uninterrupted run (units map their blocks in order: nothing depends on timing).
+#[test]
+fn a_basin_sweep_killed_and_resumed_gives_the_uninterrupted_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = basin_sweep_file(tmp.path(), 10);
+    let whole = tmp.path().join("whole");
+    let t = std::time::Instant::now();
+    basin_sweep(&file, &whole);
+    let run_time = t.elapsed();
+    for (k, signal) in [(1, libc::SIGKILL), (2, libc::SIGTERM)] {
+        let out = tmp.path().join(format!("killed-{k}"));
+        let args = ["sweep", &file, "--out", out.to_str().unwrap(), "--no-plot"];
+        crate::reliability::kill_after(&args, run_time.mul_f64(0.3 * k as f64), signal);
+        let args = [
+            "sweep",
+            &file,
+            "--out",
+            out.to_str().unwrap(),
+            "--no-plot",
+            "--resume",
+        ];
+        run_ok(&args);
+        assert_same_datasets(&results_of(&whole), &results_of(&out));
+    }
+    let out = tmp.path().join("after-commit");
+    let d = out.to_str().unwrap();
+    crate::reliability::kill_right_after_commit(
+        &["sweep", &file, "--out", d, "--no-plot"],
+        "unit-000002.h5",
+    );
+    assert!(out.join("chunks/unit-000002.h5").exists());
+    let o = run_ok(&["sweep", &file, "--out", d, "--no-plot", "--resume"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("already done"));
+    assert_same_datasets(&results_of(&whole), &results_of(&out));
+}
+
+/// The SLURM array job covers a basin sweep: one array task per unit (`run-unit`, what each
+/// task runs), then the reducer job: the same results.h5 as the workstation sweep.
+#[test]
+fn a_basin_sweep_runs_as_a_slurm_array_of_its_units() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = basin_sweep_file(tmp.path(), 10);
+    let whole = tmp.path().join("whole");
+    basin_sweep(&file, &whole);
+    let out = tmp.path().join("slurm");
+    let d = out.to_str().unwrap();
+    let dry = run_ok(&["slurm", "submit", &file, "--out", d, "--dry-run"]);
+    let text = String::from_utf8_lossy(&dry.stdout);
+    assert!(text.contains("sbatch --parsable --array=0-4"), "{text}");
+    assert!(
+        text.contains("run-unit") && text.contains("reduce"),
+        "{text}"
+    );
+    for u in (0..5).rev() {
+        run_ok(&["run-unit", d, "--unit", &u.to_string()]);
+    }
+    run_ok(&["reduce", d]);
+    assert_same_datasets(&results_of(&whole), &results_of(&out));
 }

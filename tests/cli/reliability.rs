@@ -375,6 +375,7 @@ fn chunks_of_one_grid_point_with_other_coefficients_are_refused() {
         coefficients,
         orbits,
         flash: Vec::new(),
+        basins: Vec::new(),
         facts: RunFacts {
             wall_seconds: 0.0,
             threads: 1,
@@ -632,7 +633,7 @@ const SIGNALS: [(i32, &str); 3] = [
 const KILLS: usize = 18;
 
 /// Spawn gearsweep with `args`, send `signal` after `after`; true if it was still running.
-fn kill_after(args: &[&str], after: std::time::Duration, signal: i32) -> bool {
+pub(crate) fn kill_after(args: &[&str], after: std::time::Duration, signal: i32) -> bool {
     let mut child = gearsweep()
         .args(args)
         .stdout(Stdio::null())
@@ -653,7 +654,7 @@ fn kill_after(args: &[&str], after: std::time::Duration, signal: i32) -> bool {
 
 /// Spawn gearsweep with `args` and the test hook that holds it right after it commits a file
 /// named `name`; SIGKILL it there.
-fn kill_right_after_commit(args: &[&str], name: &str) {
+pub(crate) fn kill_right_after_commit(args: &[&str], name: &str) {
     use std::io::BufRead;
     let mut child = gearsweep()
         .args(args)

@@ -75,6 +75,7 @@ pub fn assert_equals_results(merged: &[Column], results: &std::path::Path) {
             Values::U8(v) => ds.read_raw::<u8>().unwrap() == *v,
             Values::U32(v) => ds.read_raw::<u32>().unwrap() == *v,
             Values::U64(v) => ds.read_raw::<u64>().unwrap() == *v,
+            Values::I32(v) => ds.read_raw::<i32>().unwrap() == *v,
         };
         assert!(same, "{}: values differ from the in-memory merge", c.name);
     }
