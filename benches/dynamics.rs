@@ -4,7 +4,7 @@
 //! `cargo bench --bench dynamics`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use gearsweep::dynamics::harness::dp5_periods;
+use gearsweep::dynamics::harness::run_periods;
 use gearsweep::dynamics::lyapunov::{tangent_lle, LleSchedule};
 use gearsweep::dynamics::reference::{gear_seed, lorenz, GEAR_P1_OMEGA};
 use gearsweep::dynamics::{run_orbit, OrbitSettings};
@@ -18,7 +18,16 @@ fn gear_period(c: &mut Criterion) {
     // Start on the settled P-1 orbit.
     let settled = run_orbit(&model, &settings, omega, &x0).final_state;
     let periods = 20u64;
-    let run = |x: &[f64; 10]| dp5_periods(&sys, settings.tol, x, periods, settings.events);
+    let run = |x: &[f64; 10]| {
+        run_periods(
+            &sys,
+            settings.method,
+            settings.tol,
+            x,
+            periods,
+            settings.events,
+        )
+    };
     let probe = run(&settled).expect("settled orbit integrates");
     let mut group = c.benchmark_group("gear_10_state_tangent");
     group.throughput(Throughput::Elements(probe.steps.accepted));

@@ -4,10 +4,11 @@
 //!
 //! Sections are entries of [`SECTIONS`] (name, what it measures, function); a new section is
 //! one more entry. Sections:
-//! - `dynamics`: the 10-state gear model with its tangent vector under DP5 — accepted steps
-//!   per second, and the cost per forcing period at Poincaré-point accuracy 1e-8 (the loosest
-//!   tolerance whose Poincaré points over 50 periods stay within 1e-8 of a 1e-13 reference),
-//!   beside a minimal fixed-step RK4 loop held to the same accuracy.
+//! - `dynamics`: the 10-state gear model with its tangent vector under DP5 and DOP853 — steps
+//!   per second, and the cost per forcing period at Poincaré-point accuracy 1e-8 and 1e-10
+//!   (the loosest tolerance of a ladder whose Poincaré points over 50 periods stay within it
+//!   of a 1e-13 reference), beside a lean fixed-step RK4 loop with tabulated forcing held to
+//!   the same accuracy (its own step count), all in one run.
 //! - `orbit`: the cost of one Ω at the default settings, for a few Ω.
 //! - `tehl`: one thermal line-contact solve at the study's 3-2 point load and radius, SR 0.5,
 //!   from 2.65 to 50 m/s, cold (Hertzian start) and warm (from the solve at the next lower
@@ -18,11 +19,11 @@
 
 use crate::dynamics::floquet::eigenvalues;
 use crate::dynamics::harness::{
-    dp5_periods, mathieu_boundary, multiplier_error, poincare_error, rk4_periods,
+    mathieu_boundary, multiplier_error, poincare_error, rk4_periods, run_periods,
 };
 use crate::dynamics::lyapunov::{benettin_two_trajectory, tangent_lle, LleSchedule};
 use crate::dynamics::reference::{self, gear_seed, GEAR_P1_OMEGA};
-use crate::dynamics::{run_orbit, Model, OrbitSettings, Tolerances};
+use crate::dynamics::{run_orbit, Method, Model, OrbitSettings, Tolerances};
 use anyhow::{anyhow, bail};
 use clap::Args;
 use std::time::Instant;
@@ -49,7 +50,7 @@ pub struct Section {
 pub const SECTIONS: &[Section] = &[
     Section {
         name: "dynamics",
-        about: "10-state gear model + tangent vector under DP5: steps/s, cost per period",
+        about: "10-state gear model + tangent vector under DP5 and DOP853: steps/s, cost per period at equal Poincare accuracy, beside a lean RK4 loop",
         run: dynamics,
     },
     Section {
@@ -59,7 +60,7 @@ pub const SECTIONS: &[Section] = &[
     },
     Section {
         name: "orbit",
-        about: "one Omega at the default settings",
+        about: "one Omega at the default settings, with each integrator",
         run: orbit,
     },
     Section {
@@ -142,8 +143,37 @@ fn time_per_call<F: FnMut()>(min_s: f64, mut f: F) -> f64 {
     start.elapsed().as_secs_f64() / n as f64
 }
 
-const ACCURACY: f64 = 1e-8;
+/// Poincaré-point accuracies at which the cost per period is compared.
+const ACCURACIES: [f64; 2] = [1e-8, 1e-10];
 const CHECK_PERIODS: u64 = 50;
+
+/// One integrator setting on the accuracy ladder: error, steps per period (accepted, total)
+/// and time per period.
+struct Rung {
+    what: String,
+    err: f64,
+    accepted: f64,
+    total: f64,
+    us: f64,
+}
+
+impl Rung {
+    fn ns_per_step(&self) -> f64 {
+        self.us * 1e3 / self.total
+    }
+
+    fn line(&self) -> String {
+        format!(
+            "{}: error {:.2e}, {:.1} steps/period ({:.1} accepted), {:.0} ns/step, {:.1} us/period",
+            self.what,
+            self.err,
+            self.total,
+            self.accepted,
+            self.ns_per_step(),
+            self.us
+        )
+    }
+}
 
 fn dynamics() -> anyhow::Result<()> {
     let (model, cfg, x0) = seed("")?;
@@ -151,70 +181,142 @@ fn dynamics() -> anyhow::Result<()> {
     let sys = model.at(omega);
     let settings = OrbitSettings::from_config(&cfg);
     let (default_tol, events) = (settings.tol, settings.events);
+    let methods = [Method::Dp5, Method::Dop853];
     // Steps per second at the default tolerances, 2000 periods from the initial state.
-    let mut steps = 0;
-    let secs = time_per_call(1.0, || {
-        steps = dp5_periods(&sys, default_tol, &x0, 2000, events)
-            .map(|r| r.steps.accepted)
-            .unwrap_or(0);
-    });
-    let rate = steps as f64 / secs;
+    for method in methods {
+        let mut steps = 0;
+        let secs = time_per_call(1.0, || {
+            steps = run_periods(&sys, method, default_tol, &x0, 2000, events)
+                .map(|r| r.steps.total())
+                .unwrap_or(0);
+        });
+        let rate = steps as f64 / secs;
+        println!(
+            "{}, 10 states + tangent, Omega = {omega}, rtol = {:e}: {:.2} M steps/s ({:.0} ns/step, {:.1} steps/period, {:.1} us/period)",
+            method.name(),
+            default_tol.rtol,
+            rate / 1e6,
+            1e9 / rate,
+            steps as f64 / 2000.0,
+            secs / 2000.0 * 1e6
+        );
+    }
     println!(
-        "DP5, 10 states + tangent, Omega = {omega}, rtol = {:e}: {:.2} M steps/s ({:.0} ns/step, {:.1} steps/period, {:.1} us/period)",
-        default_tol.rtol,
-        rate / 1e6,
-        1e9 / rate,
-        steps as f64 / 2000.0,
-        secs / 2000.0 * 1e6
+        "forcing: a table of {} pieces over the mesh period (degree {}), no sin_cos per evaluation",
+        model.forcing_intervals(),
+        crate::dynamics::forcing::DEGREE
     );
     let reference_tol = Tolerances {
         rtol: 1e-13,
         atol: 1e-15,
         ..default_tol
     };
-    let reference_pts = dp5_periods(&sys, reference_tol, &x0, CHECK_PERIODS, true)?.sections;
-    println!("Poincare-point error over the first {CHECK_PERIODS} periods from the initial state, vs rtol 1e-13:");
-    let mut best: Option<(f64, f64, f64)> = None;
-    for rtol in [1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10] {
-        let tol = Tolerances {
-            rtol,
-            atol: rtol * 0.1,
-            ..default_tol
-        };
-        let run = dp5_periods(&sys, tol, &x0, CHECK_PERIODS, events)?;
-        let (pts, steps) = (run.sections, run.steps.accepted);
-        let err = poincare_error(&model, omega, &pts, &reference_pts);
-        let secs = time_per_call(0.3, || {
-            let _ = dp5_periods(&sys, tol, &x0, CHECK_PERIODS, events);
-        });
-        let us = secs / CHECK_PERIODS as f64 * 1e6;
-        println!(
-            "  DP5 rtol {rtol:.0e} atol {:.0e}: error {err:.2e}, {:.1} steps/period, {us:.1} us/period",
-            rtol * 0.1,
-            steps as f64 / CHECK_PERIODS as f64
-        );
-        if err <= ACCURACY && best.is_none() {
-            best = Some((rtol, us, steps as f64 / CHECK_PERIODS as f64));
+    let reference_pts =
+        run_periods(&sys, Method::Dp5, reference_tol, &x0, CHECK_PERIODS, true)?.sections;
+    let other = run_periods(
+        &sys,
+        Method::Dop853,
+        reference_tol,
+        &x0,
+        CHECK_PERIODS,
+        true,
+    )?;
+    println!(
+        "Poincare-point error over the first {CHECK_PERIODS} periods from the initial state, vs DP5 at rtol 1e-13 (DOP853 at 1e-13 is within {:.1e} of it):",
+        poincare_error(&model, omega, &other.sections, &reference_pts)
+    );
+    // rtol from 1e-6 to 1e-11 in steps of 10^(1/4).
+    let ladder: Vec<f64> = (0..=20)
+        .map(|i| 1e-6 * 10f64.powf(-0.25 * i as f64))
+        .collect();
+    let mut rungs: Vec<(Method, Vec<Rung>)> = Vec::new();
+    for method in methods {
+        let mut list = Vec::new();
+        for &rtol in &ladder {
+            let tol = Tolerances {
+                rtol,
+                atol: rtol * 0.1,
+                ..default_tol
+            };
+            let run = run_periods(&sys, method, tol, &x0, CHECK_PERIODS, events)?;
+            let err = poincare_error(&model, omega, &run.sections, &reference_pts);
+            let secs = time_per_call(0.2, || {
+                let _ = run_periods(&sys, method, tol, &x0, CHECK_PERIODS, events);
+            });
+            let rung = Rung {
+                what: format!("  {:>6} rtol {rtol:.1e}", method.name()),
+                err,
+                accepted: run.steps.accepted as f64 / CHECK_PERIODS as f64,
+                total: run.steps.total() as f64 / CHECK_PERIODS as f64,
+                us: secs / CHECK_PERIODS as f64 * 1e6,
+            };
+            println!("{}", rung.line());
+            list.push(rung);
+        }
+        rungs.push((method, list));
+    }
+    // The lean RK4 loop: every step count from 96 to 1024 in steps of 16 (errors only), timed
+    // at the first to reach each accuracy.
+    let mut rk4 = Vec::new();
+    for &target in &ACCURACIES {
+        for m in (96u32..=1024).step_by(16) {
+            let pts = rk4_periods(&sys, &x0, CHECK_PERIODS, m);
+            let err = poincare_error(&model, omega, &pts, &reference_pts);
+            if err <= target {
+                let secs = time_per_call(0.2, || {
+                    let _ = rk4_periods(&sys, &x0, CHECK_PERIODS, m);
+                });
+                let rung = Rung {
+                    what: format!("  lean RK4 {m} steps/period"),
+                    err,
+                    accepted: m as f64,
+                    total: m as f64,
+                    us: secs / CHECK_PERIODS as f64 * 1e6,
+                };
+                println!("{}", rung.line());
+                rk4.push(Some(rung));
+                break;
+            }
+            if m + 16 > 1024 {
+                rk4.push(None);
+            }
         }
     }
-    match best {
-        Some((rtol, us, spp)) => println!(
-            "cost per forcing period at Poincare accuracy {ACCURACY:e}: {us:.1} us (DP5 rtol {rtol:.0e}, {spp:.1} steps/period)"
-        ),
-        None => println!("no tolerance of the ladder reached {ACCURACY:e}"),
-    }
-    for m in [64u32, 96, 128, 192, 256, 384, 512, 768, 1024] {
-        let pts = rk4_periods(&sys, &x0, CHECK_PERIODS, m);
-        let err = poincare_error(&model, omega, &pts, &reference_pts);
-        if err <= ACCURACY {
-            let secs = time_per_call(0.3, || {
-                let _ = rk4_periods(&sys, &x0, CHECK_PERIODS, m);
-            });
+    for (a, &target) in ACCURACIES.iter().enumerate() {
+        println!("cost per forcing period at Poincare accuracy {target:e} (the loosest rtol of the ladder that reaches it):");
+        let mut engine = None;
+        for (method, list) in &rungs {
+            match list.iter().find(|r| r.err <= target) {
+                Some(r) => {
+                    println!(
+                        "  {:>6}: {:.1} us ({}; {:.1} steps/period, {:.0} ns/step)",
+                        method.name(),
+                        r.us,
+                        r.what.trim(),
+                        r.total,
+                        r.ns_per_step()
+                    );
+                    if *method == settings.method {
+                        engine = Some(r.us);
+                    }
+                }
+                None => println!("  {:>6}: the ladder does not reach it", method.name()),
+            }
+        }
+        if let Some(Some(r)) = rk4.get(a) {
             println!(
-                "minimal RK4 loop at the same accuracy: {m} steps/period, error {err:.2e}, {:.1} us/period",
-                secs / CHECK_PERIODS as f64 * 1e6
+                "  lean RK4: {:.1} us ({:.0} steps/period, {:.0} ns/step)",
+                r.us,
+                r.total,
+                r.ns_per_step()
             );
-            break;
+            if let Some(us) = engine {
+                println!(
+                    "  engine ({}, the configured method) / lean RK4 = {:.2}",
+                    settings.method.name(),
+                    us / r.us
+                );
+            }
         }
     }
     Ok(())
@@ -231,38 +333,43 @@ fn events() -> anyhow::Result<()> {
     for (extra, omega) in cases {
         let (model, cfg, x0) = seed(extra)?;
         let sys = model.at(omega);
-        let base = OrbitSettings::from_config(&cfg).tol;
+        let settings = OrbitSettings::from_config(&cfg);
+        let base = settings.tol;
         let reference_tol = Tolerances {
             rtol: 1e-13,
             atol: 1e-15,
             ..base
         };
-        let reference_pts = dp5_periods(&sys, reference_tol, &x0, CHECK_PERIODS, true)?.sections;
+        let reference_pts =
+            run_periods(&sys, Method::Dp5, reference_tol, &x0, CHECK_PERIODS, true)?.sections;
         let what = if extra.is_empty() {
             "seed".to_string()
         } else {
             extra.replace("[dynamics]\n", "")
         };
-        for rtol in [1e-8, 1e-9] {
-            for ev in [false, true] {
-                let tol = Tolerances {
-                    rtol,
-                    atol: rtol * 0.1,
-                    ..base
-                };
-                let run = dp5_periods(&sys, tol, &x0, CHECK_PERIODS, ev)?;
-                let (acc, rej) = (run.steps.accepted, run.steps.rejected);
-                let err = poincare_error(&model, omega, &run.sections, &reference_pts);
-                let secs = time_per_call(0.3, || {
-                    let _ = dp5_periods(&sys, tol, &x0, CHECK_PERIODS, ev);
-                });
-                println!(
-                    "  {what:>9}, Omega = {omega:.2}, rtol {rtol:.0e}, events {:>3}: error {err:.2e}, {:.1} + {:.1} rejected steps/period, {:.1} us/period",
-                    if ev { "on" } else { "off" },
-                    acc as f64 / CHECK_PERIODS as f64,
-                    rej as f64 / CHECK_PERIODS as f64,
-                    secs / CHECK_PERIODS as f64 * 1e6
-                );
+        for method in [Method::Dp5, Method::Dop853] {
+            for rtol in [1e-8, 1e-9, 1e-10] {
+                for ev in [false, true] {
+                    let tol = Tolerances {
+                        rtol,
+                        atol: rtol * 0.1,
+                        ..base
+                    };
+                    let run = run_periods(&sys, method, tol, &x0, CHECK_PERIODS, ev)?;
+                    let (acc, rej) = (run.steps.accepted, run.steps.rejected);
+                    let err = poincare_error(&model, omega, &run.sections, &reference_pts);
+                    let secs = time_per_call(0.2, || {
+                        let _ = run_periods(&sys, method, tol, &x0, CHECK_PERIODS, ev);
+                    });
+                    println!(
+                        "  {what:>9}, Omega = {omega:.2}, {:>6} rtol {rtol:.0e}, events {:>3}: error {err:.2e}, {:.1} + {:.1} rejected steps/period, {:.1} us/period",
+                        method.name(),
+                        if ev { "on" } else { "off" },
+                        acc as f64 / CHECK_PERIODS as f64,
+                        rej as f64 / CHECK_PERIODS as f64,
+                        secs / CHECK_PERIODS as f64 * 1e6
+                    );
+                }
             }
         }
     }
@@ -280,17 +387,23 @@ fn orbit() -> anyhow::Result<()> {
     ];
     for (extra, omega) in cases {
         let (model, cfg, x0) = seed(extra)?;
-        let settings = OrbitSettings::from_config(&cfg);
-        let start = Instant::now();
-        let o = run_orbit(&model, &settings, omega, &x0);
-        let secs = start.elapsed().as_secs_f64();
-        let what = if extra.is_empty() {
-            "seed".to_string()
-        } else {
-            extra.replace("[dynamics]\n", "")
-        };
-        println!(
-            "{what:>9}, Omega = {omega:.2}: {:>14}, LLE {:+.5}/tau, {} + {} periods, {} steps ({} rejected), {:.3} s",
+        let configured = OrbitSettings::from_config(&cfg);
+        for method in [Method::Dp5, Method::Dop853] {
+            let settings = OrbitSettings {
+                method,
+                ..configured.clone()
+            };
+            let start = Instant::now();
+            let o = run_orbit(&model, &settings, omega, &x0);
+            let secs = start.elapsed().as_secs_f64();
+            let what = if extra.is_empty() {
+                "seed".to_string()
+            } else {
+                extra.replace("[dynamics]\n", "")
+            };
+            println!(
+            "{what:>9}, Omega = {omega:.2}, {:>6}: {:>14}, LLE {:+.5}/tau, {} + {} periods, {} steps ({} rejected), {:.3} s",
+            method.name(),
             o.class_label(),
             o.lle_per_tau,
             o.transient_periods,
@@ -299,6 +412,7 @@ fn orbit() -> anyhow::Result<()> {
             o.steps_rejected,
             secs
         );
+        }
     }
     Ok(())
 }
@@ -313,6 +427,7 @@ fn floquet() -> anyhow::Result<()> {
     let m = gear_monodromy(
         &model,
         GEAR_P1_OMEGA,
+        settings.method,
         settings.tol,
         0.0,
         &o.final_state,
@@ -372,9 +487,16 @@ fn continuation() -> anyhow::Result<()> {
     let periods = 500;
     let mut period_steps = 0;
     let per_period = time_per_call(0.5, || {
-        period_steps = dp5_periods(&sys, settings.tol, &o.final_state, periods, settings.events)
-            .map(|r| r.steps.total())
-            .unwrap_or(0);
+        period_steps = run_periods(
+            &sys,
+            settings.method,
+            settings.tol,
+            &o.final_state,
+            periods,
+            settings.events,
+        )
+        .map(|r| r.steps.total())
+        .unwrap_or(0);
     }) / periods as f64;
     let steps_per_period = period_steps as f64 / periods as f64;
     println!(

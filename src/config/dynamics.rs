@@ -54,6 +54,27 @@ pub enum DynamicsModel {
     OneDof,
 }
 
+/// The embedded Runge–Kutta pair of `[dynamics.integrator]` (MODEL.md §9).
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorMethod {
+    /// Dormand–Prince 5(4) with its 4th-order dense output (Hairer's DOPRI5).
+    #[default]
+    Dp5,
+    /// Dormand–Prince 8(5,3) with its 7th-order dense output (Hairer's DOP853).
+    Dop853,
+}
+
+impl IntegratorMethod {
+    /// The name in a sweep file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            IntegratorMethod::Dp5 => "dp5",
+            IntegratorMethod::Dop853 => "dop853",
+        }
+    }
+}
+
 /// The source of the time-varying stiffness and friction excitation.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
@@ -160,10 +181,14 @@ impl DynamicsConfig {
     }
 }
 
-/// `[dynamics.integrator]`: the adaptive Dormand–Prince 5(4) integrator (MODEL.md §9).
+/// `[dynamics.integrator]`: the adaptive embedded Runge–Kutta integrator (MODEL.md §9).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct IntegratorConfig {
+    /// The pair (default `dp5`, Dormand–Prince 5(4); `dop853`, Dormand–Prince 8(5,3)): both
+    /// with dense output and the same kink events. Measured on the seed gear model by
+    /// `gearsweep bench --section dynamics` (docs/dynamics.md, "Speed").
+    pub method: IntegratorMethod,
     /// Relative tolerance of the local error (default 1e-9: the Poincaré points then agree
     /// with a 1e-13 reference to about 1e-8, see docs/dynamics.md).
     pub rtol: f64,
@@ -188,6 +213,7 @@ pub struct IntegratorConfig {
 impl Default for IntegratorConfig {
     fn default() -> Self {
         IntegratorConfig {
+            method: IntegratorMethod::Dp5,
             rtol: 1e-9,
             atol: 1e-10,
             h_min: 1e-10,

@@ -16,7 +16,7 @@ mod tehl;
 pub use chain::{ChainConfig, ChainSpeed, ContactModel, Variant};
 pub use dynamics::{
     CoefficientSource, DynamicsConfig, DynamicsModel, ExplicitHarmonics, Harmonics, InitialConfig,
-    IntegratorConfig, RecordConfig, MAX_RECORDED, MAX_TRANSIENT,
+    IntegratorConfig, IntegratorMethod, RecordConfig, MAX_RECORDED, MAX_TRANSIENT,
 };
 pub use gear::{Curvature, GearConfig, OperatingConfig, SolidsConfig, StiffnessConfig};
 pub use lubricant::{FrictionConfig, FrictionModel, LubricantConfig, Rheology, ViscosityLaw};

@@ -9,8 +9,9 @@
 //! bisection on the integrator's dense output, so the grazing test functions are smooth along
 //! a branch.
 
-use crate::dynamics::dp5::{Dp5, IntegrationError, StepCounts, Tolerances};
+use crate::dynamics::dp5::{IntegrationError, StepCounts, Tolerances};
 use crate::dynamics::floquet::Monodromy;
+use crate::dynamics::integrator::{Integrator, Method};
 use crate::dynamics::System;
 
 /// Why one flow of the family failed.
@@ -132,6 +133,7 @@ const EXTREMUM_BISECTIONS: u32 = 40;
 #[allow(clippy::too_many_arguments)]
 pub fn scan_orbit<S: System<N>, const N: usize>(
     sys: &S,
+    method: Method,
     x0: &[f64; N],
     t_end: f64,
     tol: Tolerances,
@@ -141,7 +143,7 @@ pub fn scan_orbit<S: System<N>, const N: usize>(
     obs: &Observable<'_, N>,
     on_sample: &mut dyn FnMut(f64, &[f64; N]),
 ) -> Result<Scan, IntegrationError> {
-    let mut dp = Dp5::new(sys, 0.0, x0, tol, N);
+    let mut dp = Integrator::new(method, sys, 0.0, x0, tol, N);
     dp.set_events(events);
     dp.set_norm_count(norm_count);
     let (v0, _) = obs(0.0, x0);
@@ -158,13 +160,13 @@ pub fn scan_orbit<S: System<N>, const N: usize>(
         dp.step(sys)?;
         let tb = dp.t().min(t_end);
         while next < samples.len() && samples[next] <= tb {
-            dp.dense(samples[next], &mut out, N);
+            dp.dense(sys, samples[next], &mut out, N);
             on_sample(samples[next], &out);
             next += 1;
         }
-        dp.dense(tb, &mut out, N);
+        dp.dense(sys, tb, &mut out, N);
         let now = (tb, obs(tb, &out));
-        extrema_in_step(&dp, obs, prev, now, &mut scan);
+        extrema_in_step(sys, &mut dp, obs, prev, now, &mut scan);
         prev = now;
     }
     scan.steps = dp.counts();
@@ -178,8 +180,9 @@ pub type Observable<'a, const N: usize> = dyn Fn(f64, &[f64; N]) -> (f64, f64) +
 
 /// Fold the step [a, b] of `dp`'s last step into `scan`: the ends, a sign change of the value
 /// (|value| reaches 0) and an interior extremum (the rate changes sign).
-fn extrema_in_step<const N: usize>(
-    dp: &Dp5<N>,
+fn extrema_in_step<S: System<N>, const N: usize>(
+    sys: &S,
+    dp: &mut Integrator<N>,
     obs: &Observable<'_, N>,
     a: Sample,
     b: Sample,
@@ -201,7 +204,7 @@ fn extrema_in_step<const N: usize>(
     let (mut lo, mut hi, r_lo) = (a.0, b.0, a.1 .1);
     for _ in 0..EXTREMUM_BISECTIONS {
         let mid = 0.5 * (lo + hi);
-        dp.dense(mid, &mut out, N);
+        dp.dense(sys, mid, &mut out, N);
         if obs(mid, &out).1 * r_lo > 0.0 {
             lo = mid;
         } else {
@@ -209,6 +212,6 @@ fn extrema_in_step<const N: usize>(
         }
     }
     let t = 0.5 * (lo + hi);
-    dp.dense(t, &mut out, N);
+    dp.dense(sys, t, &mut out, N);
     note(scan, obs(t, &out).0);
 }

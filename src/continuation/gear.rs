@@ -9,7 +9,8 @@
 
 use super::family::{scan_orbit, Family, Flow, FlowError, Measures};
 use crate::config::DynamicsConfig;
-use crate::dynamics::dp5::{Dp5, Tolerances};
+use crate::dynamics::dp5::Tolerances;
+use crate::dynamics::integrator::{Integrator, Method};
 use crate::dynamics::model::DIM;
 use crate::dynamics::modes::{coupled_block, coupled_dim, from_coupled, to_coupled};
 use crate::dynamics::orbit::gear_monodromy;
@@ -89,6 +90,7 @@ pub struct GearFamily {
     source: Option<(Coefficients, DynamicsConfig)>,
     parameter: Parameter,
     name: String,
+    method: Method,
     tol: Tolerances,
     events: bool,
     samples_per_period: u32,
@@ -115,6 +117,7 @@ impl GearFamily {
             source: None,
             parameter: Parameter::Omega,
             name: "omega".into(),
+            method: settings.method,
             tol: settings.tol,
             events: settings.events,
             samples_per_period: settings.record.samples_per_period,
@@ -201,8 +204,17 @@ impl Family for GearFamily {
         let n = self.dim();
         let x0 = from_coupled(&model, x);
         if jacobian {
-            let m = gear_monodromy(&model, omega, self.tol, 0.0, &x0, periods, self.events)
-                .map_err(self.integration(lambda))?;
+            let m = gear_monodromy(
+                &model,
+                omega,
+                self.method,
+                self.tol,
+                0.0,
+                &x0,
+                periods,
+                self.events,
+            )
+            .map_err(self.integration(lambda))?;
             let mut end = [0.0; DIM];
             for (k, &i) in model.active().iter().enumerate() {
                 end[i] = m.end[k];
@@ -218,7 +230,7 @@ impl Family for GearFamily {
             });
         }
         let sys = model.at(omega);
-        let mut dp = Dp5::new(&sys, 0.0, &x0, self.tol, DIM);
+        let mut dp = Integrator::new(self.method, &sys, 0.0, &x0, self.tol, DIM);
         dp.set_events(self.events);
         dp.set_norm_count(model.active().len());
         let mut end = [0.0; DIM];
@@ -263,6 +275,7 @@ impl Family for GearFamily {
         let sys = model.at(omega);
         let scan = scan_orbit(
             &sys,
+            self.method,
             &x0,
             t_end,
             self.tol,

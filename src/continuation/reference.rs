@@ -13,6 +13,7 @@
 use super::family::{scan_orbit, Family, Flow, FlowError, Measures};
 use crate::dynamics::dp5::{Dp5, Tolerances};
 use crate::dynamics::floquet::fundamental_matrix;
+use crate::dynamics::integrator::Method;
 use crate::dynamics::System;
 use std::f64::consts::TAU;
 
@@ -114,7 +115,7 @@ impl Family for DuffingFamily {
         };
         let t1 = periods as f64 * TAU / lambda;
         if jac {
-            let m = fundamental_matrix::<_, 6>(&sys, 0.0, x, t1, self.tol, false)
+            let m = fundamental_matrix::<_, 6>(&sys, Method::Dp5, 0.0, x, t1, self.tol, false)
                 .map_err(self.err(lambda))?;
             return Ok(Flow {
                 end: m.end.clone(),
@@ -148,6 +149,7 @@ impl Family for DuffingFamily {
         let obs = |t: f64, y: &[f64; 2]| (y[0], y[1] + 0.0 * t);
         let scan = scan_orbit(
             &sys,
+            Method::Dp5,
             &[x[0], x[1]],
             t1,
             self.tol,

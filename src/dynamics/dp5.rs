@@ -10,7 +10,7 @@
 // Index loops mirror the published algorithms term by term.
 #![allow(clippy::needless_range_loop)]
 
-use super::system::System;
+use super::system::{Forcing, System};
 
 /// Integrator tolerances and limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -153,7 +153,8 @@ pub struct Dp5<const N: usize> {
     /// f(t, x) at the current point (FSAL: the last stage of the previous step).
     f: [f64; N],
     h: f64,
-    err_old: f64,
+    /// ln of the previous accepted step's error (floored at 1e-4), for the PI controller.
+    ln_err_old: f64,
     t_old: f64,
     h_last: f64,
     x_old: [f64; N],
@@ -161,6 +162,10 @@ pub struct Dp5<const N: usize> {
     accepted: u64,
     rejected: u64,
     events: bool,
+    /// The forcing at the end of the last trial step (for its switching function).
+    forcing_end: Forcing,
+    /// The switching function at the current point, when known (events only).
+    g_now: Option<f64>,
 }
 
 impl<const N: usize> Dp5<N> {
@@ -182,7 +187,7 @@ impl<const N: usize> Dp5<N> {
             x: *x0,
             f,
             h: 0.0,
-            err_old: 1e-4,
+            ln_err_old: 1e-4f64.ln(),
             t_old: t0,
             h_last: 0.0,
             x_old: *x0,
@@ -190,6 +195,8 @@ impl<const N: usize> Dp5<N> {
             accepted: 0,
             rejected: 0,
             events: false,
+            forcing_end: [0.0; 4],
+            g_now: None,
         };
         me.h = me.initial_step(sys);
         me
@@ -261,6 +268,7 @@ impl<const N: usize> Dp5<N> {
             self.x[i] *= factor;
             self.f[i] *= factor;
         }
+        self.g_now = None;
     }
 
     /// Replace the current state by `x` (same time, same next step size), re-evaluating the
@@ -268,6 +276,7 @@ impl<const N: usize> Dp5<N> {
     pub fn reset_state<S: System<N>>(&mut self, sys: &S, x: &[f64; N]) {
         self.x = *x;
         sys.rhs(self.t, &self.x, &mut self.f);
+        self.g_now = None;
     }
 
     /// Hairer's starting step (HNW I, §II.4): from ‖x‖, ‖f‖ and a trial Euler step.
@@ -310,7 +319,7 @@ impl<const N: usize> Dp5<N> {
         let mut resume: Option<f64> = None;
         let mut refinements = 0;
         let g_start = if self.events {
-            sys.switching(self.t, &self.x)
+            self.g_now.unwrap_or_else(|| sys.switching(self.t, &self.x))
         } else {
             0.0
         };
@@ -328,7 +337,7 @@ impl<const N: usize> Dp5<N> {
             let err = self.attempt(sys, h, &mut x_new);
             let mut g_end = 0.0;
             if self.events {
-                g_end = sys.switching(self.t + h, &x_new);
+                g_end = sys.switching_forced(self.t + h, &self.forcing_end, &x_new);
                 let h_star = self.event_step(sys, h, &x_new, g_start, g_end);
                 if let Some(h_star) = h_star.filter(|_| refinements < MAX_EVENT_REFINEMENTS) {
                     // The trial is wasted: count it, and step to just past the crossing. The
@@ -347,6 +356,7 @@ impl<const N: usize> Dp5<N> {
                     self.h = self.h.max(h_old).min(self.tol.h_max);
                 }
                 if self.events {
+                    self.g_now = Some(g_end);
                     self.look_ahead(h, g_start, g_end);
                 }
                 return Ok(());
@@ -439,36 +449,48 @@ impl<const N: usize> Dp5<N> {
         self.x = x_new;
         self.t += h;
         self.f = self.k[6];
-        let fac11 = err.powf(EXPO1);
-        let fac = (fac11 / self.err_old.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-        self.err_old = err.max(1e-4);
+        // err^EXPO1 / err_old^BETA by one logarithm and one exponential (two `powf` cost
+        // twice as much, a measurable share of a step).
+        let ln_err = err.ln();
+        let fac = ((EXPO1 * ln_err - BETA * self.ln_err_old).exp() / SAFE)
+            .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        self.ln_err_old = ln_err.max(1e-4f64.ln());
         self.h = (h / fac).min(self.tol.h_max);
         Ok(())
     }
 
     /// One trial step of size h from the current point: the stages go into `self.k`, the
-    /// 5th-order solution into `x_new`; returns the scaled error norm (≤ 1 accepts).
+    /// 5th-order solution into `x_new`; returns the scaled error norm (≤ 1 accepts). The
+    /// forcing of the five stage times is made first (the last two stages share t + h).
     fn attempt<S: System<N>>(&mut self, sys: &S, h: f64, x_new: &mut [f64; N]) -> f64 {
         let (t, x) = (self.t, &self.x);
+        let fc = [
+            sys.forcing(t + C2 * h),
+            sys.forcing(t + C3 * h),
+            sys.forcing(t + C4 * h),
+            sys.forcing(t + C5 * h),
+            sys.forcing(t + h),
+        ];
+        self.forcing_end = fc[4];
         let mut y = [0.0; N];
         self.k[0] = self.f;
         let k = &mut self.k;
         for i in 0..N {
             y[i] = x[i] + h * A21 * k[0][i];
         }
-        sys.rhs(t + C2 * h, &y, &mut k[1]);
+        sys.rhs_forced(t + C2 * h, &fc[0], &y, &mut k[1]);
         for i in 0..N {
             y[i] = x[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
         }
-        sys.rhs(t + C3 * h, &y, &mut k[2]);
+        sys.rhs_forced(t + C3 * h, &fc[1], &y, &mut k[2]);
         for i in 0..N {
             y[i] = x[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
         }
-        sys.rhs(t + C4 * h, &y, &mut k[3]);
+        sys.rhs_forced(t + C4 * h, &fc[2], &y, &mut k[3]);
         for i in 0..N {
             y[i] = x[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
         }
-        sys.rhs(t + C5 * h, &y, &mut k[4]);
+        sys.rhs_forced(t + C5 * h, &fc[3], &y, &mut k[4]);
         for i in 0..N {
             y[i] = x[i]
                 + h * (A61 * k[0][i]
@@ -477,7 +499,7 @@ impl<const N: usize> Dp5<N> {
                     + A64 * k[3][i]
                     + A65 * k[4][i]);
         }
-        sys.rhs(t + h, &y, &mut k[5]);
+        sys.rhs_forced(t + h, &fc[4], &y, &mut k[5]);
         for i in 0..N {
             x_new[i] = x[i]
                 + h * (A71 * k[0][i]
@@ -486,7 +508,7 @@ impl<const N: usize> Dp5<N> {
                     + A75 * k[4][i]
                     + A76 * k[5][i]);
         }
-        sys.rhs(t + h, x_new, &mut k[6]);
+        sys.rhs_forced(t + h, &fc[4], x_new, &mut k[6]);
         let mut sum = 0.0;
         for i in 0..self.n_err {
             let e = h

@@ -18,7 +18,8 @@
 // Index loops mirror the published algorithms term by term.
 #![allow(clippy::needless_range_loop)]
 
-use super::dp5::{Dp5, IntegrationError, StepCounts, Tolerances};
+use super::dp5::{IntegrationError, StepCounts, Tolerances};
+use super::integrator::{Integrator, Method};
 use super::system::System;
 
 /// Largest matrix the eigenvalue routine takes.
@@ -405,6 +406,7 @@ impl Monodromy {
 /// side are located, so Φ is exact for a continuous, piecewise-smooth field (MODEL.md §10).
 pub fn fundamental_matrix<S: System<M>, const M: usize>(
     sys: &S,
+    method: Method,
     t0: f64,
     x0: &[f64],
     t1: f64,
@@ -422,7 +424,7 @@ pub fn fundamental_matrix<S: System<M>, const M: usize>(
     for j in 0..n {
         z[n + n * j + j] = 1.0;
     }
-    let mut dp = Dp5::new(sys, t0, &z, tol, M);
+    let mut dp = Integrator::new(method, sys, t0, &z, tol, M);
     dp.set_events(events);
     let mut out = [0.0; M];
     dp.advance_to(sys, t1, &mut out, M)?;

@@ -1,10 +1,12 @@
 //! Measurement harness shared by `gearsweep bench` and `benches/dynamics.rs`: integrate the
-//! gear model with its tangent vector period by period (DP5, or a minimal fixed-step RK4
-//! loop as the yardstick), compare Poincaré points, and locate the Mathieu stability
+//! gear model with its tangent vector period by period (DP5 or DOP853, or a lean fixed-step RK4
+//! loop with tabulated forcing as the yardstick), compare Poincaré points, and locate the Mathieu stability
 //! boundaries. The numbers these produce are the "Speed" and "Reference problems" of docs/dynamics.md
 //! figures (MODEL.md §9–10); the problems themselves live in [`super::reference`].
 
-use super::dp5::{Dp5, IntegrationError, StepCounts, Tolerances};
+use super::dp5::{IntegrationError, StepCounts, Tolerances};
+use super::forcing::Excitation;
+use super::integrator::{Integrator, Method};
 use super::lyapunov::renormalise;
 use super::model::{Forced, Model};
 use super::poincare::section_tau;
@@ -33,17 +35,18 @@ pub struct PeriodRun {
     pub steps: StepCounts,
 }
 
-/// Integrate `periods` forcing periods of state + tangent from x0 with DP5 (error norm on
-/// the state), renormalising the tangent every period.
-pub fn dp5_periods(
+/// Integrate `periods` forcing periods of state + tangent from x0 with `method` (error norm
+/// on the state), renormalising the tangent every period.
+pub fn run_periods(
     sys: &Forced,
+    method: Method,
     tol: Tolerances,
     x0: &[f64; 10],
     periods: u64,
     events: bool,
 ) -> Result<PeriodRun, IntegrationError> {
     let omega = sys.omega();
-    let mut dp = Dp5::new(sys, 0.0, &with_tangent(x0), tol, 10);
+    let mut dp = Integrator::new(method, sys, 0.0, &with_tangent(x0), tol, 10);
     dp.set_events(events);
     let mut out = [0.0; 20];
     let mut sections = Vec::with_capacity(periods as usize);
@@ -60,39 +63,94 @@ pub fn dp5_periods(
     })
 }
 
-/// One classical RK4 step of size h from (t, x).
-fn rk4_step(sys: &Forced, t: f64, h: f64, x: &mut [f64; 20]) {
+/// One classical RK4 step of size h with the forcing at its start, midpoint and end given.
+#[inline(always)]
+fn rk4_step(sys: &Forced, e: [&Excitation; 3], h: f64, x: &mut [f64; 20]) {
     let (mut k1, mut k2, mut k3, mut k4, mut y) =
         ([0.0; 20], [0.0; 20], [0.0; 20], [0.0; 20], [0.0; 20]);
-    sys.rhs(t, x, &mut k1);
+    sys.rhs_with(e[0], x, &mut k1);
     for i in 0..20 {
         y[i] = x[i] + 0.5 * h * k1[i];
     }
-    sys.rhs(t + 0.5 * h, &y, &mut k2);
+    sys.rhs_with(e[1], &y, &mut k2);
     for i in 0..20 {
         y[i] = x[i] + 0.5 * h * k2[i];
     }
-    sys.rhs(t + 0.5 * h, &y, &mut k3);
+    sys.rhs_with(e[1], &y, &mut k3);
     for i in 0..20 {
         y[i] = x[i] + h * k3[i];
     }
-    sys.rhs(t + h, &y, &mut k4);
+    sys.rhs_with(e[2], &y, &mut k4);
     for i in 0..20 {
         x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
 }
 
-/// A minimal fixed-step classical RK4 loop (the yardstick a hand-written integrator is held
-/// to), `m` steps per period, state + tangent renormalised every period.
+/// An RK4 step of size h from (t, x) off the tabulated grid: the forcing from the series.
+fn rk4_step_at(sys: &Forced, t: f64, h: f64, x: &mut [f64; 20]) {
+    let (m, w) = (sys.model(), sys.omega());
+    let e = [
+        m.excitation_exact(w * t),
+        m.excitation_exact(w * (t + 0.5 * h)),
+        m.excitation_exact(w * (t + h)),
+    ];
+    rk4_step(sys, [&e[0], &e[1], &e[2]], h, x);
+}
+
+/// A step of size h from (t, x) whose end lies across a kink (switching g0 at the start, g1
+/// at the end of the unsplit step): split where the switching function changes sign (regula
+/// falsi on RK4 sub-steps from x, ending on g1's side), and the rest of the step from there.
+fn rk4_split(sys: &Forced, t: f64, h: f64, x: &mut [f64; 20], g0: f64, g1: f64) {
+    let (mut a, mut b, mut ga, mut gb) = (0.0, 1.0, g0, g1);
+    for _ in 0..8 {
+        let c = (a * gb - b * ga) / (gb - ga);
+        let mut y = *x;
+        rk4_step_at(sys, t, c * h, &mut y);
+        let gc = System::<20>::switching(sys, t + c * h, &y);
+        if gc * g1 > 0.0 {
+            (b, gb) = (c, gc);
+        } else {
+            (a, ga) = (c, gc);
+        }
+        if gc.abs() < 1e-12 {
+            break;
+        }
+    }
+    rk4_step_at(sys, t, b * h, x);
+    rk4_step_at(sys, t + b * h, (1.0 - b) * h, x);
+}
+
+/// A lean fixed-step classical RK4 loop, the yardstick a hand-written integrator is held to:
+/// `m` steps per period with the forcing (k̄, ḡ, cos Ωτ, sin Ωτ) at the step grid's nodes and
+/// midpoints tabulated once from the series (the grid has the same phases in every period),
+/// no `sin_cos` in a step; a step across a kink |p̄| = 1 is split there (forcing from the
+/// series at the split); state + tangent renormalised every period.
 pub fn rk4_periods(sys: &Forced, x0: &[f64; 10], periods: u64, m: u32) -> Vec<[f64; 10]> {
     let omega = sys.omega();
+    let model = sys.model();
+    let half_steps = 2 * m as usize;
+    // Node j/2 of the grid is at phase π j / m of every period.
+    let table: Vec<Excitation> = (0..=half_steps)
+        .map(|j| model.excitation_exact(std::f64::consts::PI * j as f64 / m as f64))
+        .collect();
     let mut x = with_tangent(x0);
     let mut sections = Vec::with_capacity(periods as usize);
     for k in 0..periods {
         let t_start = section_tau(0.0, omega, k);
         let h = (section_tau(0.0, omega, k + 1) - t_start) / m as f64;
-        for j in 0..m {
-            rk4_step(sys, t_start + j as f64 * h, h, &mut x);
+        let mut g0 = sys.switching_with(&table[0], &x);
+        for j in 0..m as usize {
+            let e = [&table[2 * j], &table[2 * j + 1], &table[2 * j + 2]];
+            let mut y = x;
+            rk4_step(sys, e, h, &mut y);
+            let g1 = sys.switching_with(e[2], &y);
+            if g0 * g1 < 0.0 {
+                rk4_split(sys, t_start + j as f64 * h, h, &mut x, g0, g1);
+                g0 = sys.switching_with(e[2], &x);
+            } else {
+                x = y;
+                g0 = g1;
+            }
         }
         let mut p = [0.0; 10];
         p.copy_from_slice(&x[..10]);

@@ -11,6 +11,7 @@
 //! tests: two nearby trajectories, their separation renormalised the same way.
 
 use super::dp5::{Dp5, IntegrationError, Tolerances};
+use super::integrator::{Integrator, Method};
 use super::system::System;
 
 /// A finished estimate.
@@ -106,7 +107,7 @@ impl LleAccumulator {
 
 /// Normalise components `range` of the integrator state to unit Euclidean norm; returns
 /// ln of the norm before (−∞ for a zero vector, which is left as it is).
-pub fn renormalise<const M: usize>(dp: &mut Dp5<M>, range: std::ops::Range<usize>) -> f64 {
+pub fn renormalise<const M: usize>(dp: &mut Integrator<M>, range: std::ops::Range<usize>) -> f64 {
     let norm = dp.x()[range.clone()]
         .iter()
         .map(|v| v * v)
@@ -127,7 +128,7 @@ pub fn tangent_lle<S: System<M>, const M: usize>(
     tol: Tolerances,
     schedule: &LleSchedule,
 ) -> Result<LleEstimate, IntegrationError> {
-    let mut dp = Dp5::new(sys, 0.0, x0, tol, n);
+    let mut dp = Integrator::new(Method::Dp5, sys, 0.0, x0, tol, n);
     while dp.t() < schedule.transient {
         dp.step(sys)?;
         renormalise(&mut dp, n..M);

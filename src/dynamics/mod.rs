@@ -1,5 +1,6 @@
-//! The dynamics of MODEL.md §9–10: the dimensionless 5-DOF (and 1-DOF) helical gear model,
-//! an adaptive Dormand–Prince 5(4) integrator with dense output, stroboscopic Poincaré
+//! The dynamics of MODEL.md §9–10: the dimensionless 5-DOF (and 1-DOF) helical gear model
+//! with its forcing tabulated over the mesh period, adaptive Dormand–Prince 5(4) and 8(5,3)
+//! integrators with dense output, stroboscopic Poincaré
 //! sections, the largest Lyapunov exponent from the tangent system, Floquet multipliers from
 //! the monodromy matrix, period classification, and one Ω from start to report
 //! ([`run_orbit`]). [`reference`] holds the textbook problems the tests and benchmarks hold
@@ -8,9 +9,12 @@
 //! The only thing this layer knows about gears is [`crate::mesh::Coefficients`].
 
 pub mod classify;
+pub mod dop853;
 pub mod dp5;
 pub mod floquet;
+pub mod forcing;
 pub mod harness;
+pub mod integrator;
 pub mod lyapunov;
 pub mod model;
 pub mod modes;
@@ -22,6 +26,7 @@ pub mod system;
 pub use classify::{OrbitClass, Verification};
 pub use dp5::{Dp5, IntegrationError, StepCounts, Tolerances};
 pub use floquet::Critical;
+pub use integrator::{Integrator, Method};
 pub use model::Model;
 pub use orbit::{
     initial_state, run_orbit, run_orbit_traced, DynamicsError, Orbit, OrbitSettings, OrbitStatus,

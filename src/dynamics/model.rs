@@ -13,12 +13,15 @@
 //!
 //! The tangent system replaces F̄ by δF̄ = k̄ f′(p̄) δp̄ + 2ζ_m δp̄′ with f′ = 0 in the backlash
 //! (|p̄| ≤ 1) and 1 outside; f is continuous, so this piecewise Jacobian is exact and no
-//! saltation matrix is needed (MODEL.md §10). k̄ and ḡ are evaluated together by the
-//! angle-addition recurrence: one `sin_cos` per evaluation whatever the number of harmonics.
+//! saltation matrix is needed (MODEL.md §10). k̄, ḡ and cos Ωτ, sin Ωτ come from the model's
+//! [`ForcingTable`] (piecewise polynomials over one mesh period, made once from the Fourier
+//! series and equal to it to round-off): no `sin_cos` and no harmonic recurrence per
+//! evaluation. [`Model::excitation_exact`] is the series itself.
 //! The 1-DOF model (the study's relative equation) is the same system with μ_p = μ_g = 0 and
 //! the bearing coordinates held at zero; only q̄ and q̄′ are then active.
 
-use super::system::System;
+use super::forcing::{Excitation, ForcingTable};
+use super::system::{Forcing, System};
 use crate::config::{DynamicsConfig, DynamicsModel};
 use crate::mesh::Coefficients;
 
@@ -41,6 +44,8 @@ pub struct Model {
     g0: f64,
     /// Harmonic n (from 1): [a_n of k̄, b_n of k̄, a_n of ḡ, b_n of ḡ].
     harmonics: Vec<[f64; 4]>,
+    /// k̄, ḡ, cos θ, sin θ over one period, from `k0`, `g0` and `harmonics`.
+    table: ForcingTable,
 }
 
 /// The mesh at one instant: deflection, its rate, the mesh force and the contact state.
@@ -76,9 +81,10 @@ impl Model {
         let (k, g) = (&coeffs.kbar, &coeffs.gbar);
         let n = k.order().max(g.order());
         let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
-        let harmonics = (0..n)
+        let harmonics: Vec<[f64; 4]> = (0..n)
             .map(|i| [at(&k.a, i), at(&k.b, i), at(&g.a, i), at(&g.b, i)])
             .collect();
+        let table = ForcingTable::new(k.a0, g.a0, &harmonics);
         Model {
             one_dof,
             f_a: cfg.f_a,
@@ -96,6 +102,7 @@ impl Model {
             k0: k.a0,
             g0: g.a0,
             harmonics,
+            table,
         }
     }
 
@@ -157,14 +164,32 @@ impl Model {
 
     /// Mesh deflection, rate and force at (Ω, τ, x).
     pub fn mesh(&self, omega: f64, tau: f64, x: &[f64]) -> MeshState {
-        let (s, c) = (omega * tau).sin_cos();
-        let (k, _) = self.excitation(s, c);
-        let (p, dp) = self.deflection(omega, s, c, x);
+        let e = self.table.at(omega * tau);
+        let (p, dp) = self.deflection(omega, e.sin, e.cos, x);
         MeshState {
             p,
             dp,
-            force: k * backlash(p).0 + self.two_zeta * dp,
+            force: e.k * backlash(p).0 + self.two_zeta * dp,
         }
+    }
+
+    /// k̄, ḡ, cos θ, sin θ at phase θ = Ωτ from the Fourier series (one `sin_cos` and the
+    /// angle-addition recurrence), not from the table: for loops that tabulate the forcing
+    /// themselves, and the tests.
+    pub fn excitation_exact(&self, theta: f64) -> Excitation {
+        let (s, c) = theta.sin_cos();
+        let (k, g) = self.excitation(s, c);
+        Excitation {
+            k,
+            g,
+            cos: c,
+            sin: s,
+        }
+    }
+
+    /// Pieces of the forcing table over one period.
+    pub fn forcing_intervals(&self) -> usize {
+        self.table.intervals()
     }
 
     #[inline(always)]
@@ -177,10 +202,9 @@ impl Model {
     /// State derivative into `dx[0..10]`; returns k̄ f′(p̄), the stiffness seen by the
     /// tangent system.
     #[inline(always)]
-    fn state_rhs(&self, omega: f64, tau: f64, x: &[f64], dx: &mut [f64]) -> f64 {
-        let (s, c) = (omega * tau).sin_cos();
-        let (k, g) = self.excitation(s, c);
-        let (p, dp) = self.deflection(omega, s, c, x);
+    fn state_rhs(&self, omega: f64, e: &Excitation, x: &[f64], dx: &mut [f64]) -> f64 {
+        let (k, g) = (e.k, e.g);
+        let (p, dp) = self.deflection(omega, e.sin, e.cos, x);
         let (fp, fprime) = backlash(p);
         let force = k * fp + self.two_zeta * dp;
         dx[..5].copy_from_slice(&x[5..10]);
@@ -225,57 +249,88 @@ impl Forced<'_> {
     pub fn omega(&self) -> f64 {
         self.omega
     }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        self.model
+    }
+
+    /// The forcing at τ, from the table.
+    #[inline(always)]
+    pub fn excitation(&self, tau: f64) -> Excitation {
+        self.model.table.at(self.omega * tau)
+    }
+
+    /// State + tangent derivative (as [`System::rhs`] for 20 components) with the forcing
+    /// `e` at the evaluation time given: for loops that tabulate the forcing themselves.
+    #[inline(always)]
+    pub fn rhs_with(&self, e: &Excitation, x: &[f64; 20], dx: &mut [f64; 20]) {
+        self.rhs_blocks(e, x, dx);
+    }
+
+    /// p̄² − 1 with the forcing `e` at the evaluation time given.
+    #[inline(always)]
+    pub fn switching_with(&self, e: &Excitation, x: &[f64]) -> f64 {
+        let (p, _) = self.model.deflection(self.omega, e.sin, e.cos, x);
+        p * p - 1.0
+    }
 }
 
 impl Forced<'_> {
     /// p̄² − 1: changes sign where the mesh enters or leaves the backlash (p̄ = ±1).
     #[inline]
     fn contact_switch(&self, t: f64, x: &[f64]) -> f64 {
-        let (s, c) = (self.omega * t).sin_cos();
-        let (p, _) = self.model.deflection(self.omega, s, c, x);
-        p * p - 1.0
+        self.switching_with(&self.excitation(t), x)
     }
 }
 
-impl System<10> for Forced<'_> {
-    #[inline]
-    fn rhs(&self, t: f64, x: &[f64; 10], dx: &mut [f64; 10]) {
-        self.model.state_rhs(self.omega, t, x, dx);
-    }
-
-    fn switching(&self, t: f64, x: &[f64]) -> f64 {
-        self.contact_switch(t, x)
-    }
-}
-
-impl System<20> for Forced<'_> {
-    #[inline]
-    fn rhs(&self, t: f64, x: &[f64; 20], dx: &mut [f64; 20]) {
-        let (xs, xv) = x.split_at(10);
-        let (ds, dv) = dx.split_at_mut(10);
-        let kfp = self.model.state_rhs(self.omega, t, xs, ds);
-        self.model.tangent_rhs(kfp, xv, dv);
-    }
-
-    fn switching(&self, t: f64, x: &[f64]) -> f64 {
-        self.contact_switch(t, x)
-    }
-}
-
-impl System<110> for Forced<'_> {
-    #[inline]
-    fn rhs(&self, t: f64, x: &[f64; 110], dx: &mut [f64; 110]) {
-        let kfp = self.model.state_rhs(self.omega, t, &x[..10], &mut dx[..10]);
-        for j in 0..10 {
-            let r = 10 + 10 * j..20 + 10 * j;
+impl Forced<'_> {
+    /// The state (components 0..10) and every tangent block of 10 after it, with forcing `e`.
+    #[inline(always)]
+    fn rhs_blocks<const N: usize>(&self, e: &Excitation, x: &[f64; N], dx: &mut [f64; N]) {
+        let kfp = self.model.state_rhs(self.omega, e, &x[..10], &mut dx[..10]);
+        for j in 1..N / 10 {
+            let r = 10 * j..10 * j + 10;
             self.model.tangent_rhs(kfp, &x[r.clone()], &mut dx[r]);
         }
     }
-
-    fn switching(&self, t: f64, x: &[f64]) -> f64 {
-        self.contact_switch(t, x)
-    }
 }
+
+/// The state (10), state + tangent vector (20) and state + fundamental matrix (110, column j
+/// of Φ at 10 + 10 j), with the forcing split off as [`System::forcing`].
+macro_rules! forced_system {
+    ($n:literal) => {
+        impl System<$n> for Forced<'_> {
+            #[inline]
+            fn rhs(&self, t: f64, x: &[f64; $n], dx: &mut [f64; $n]) {
+                self.rhs_blocks(&self.excitation(t), x, dx);
+            }
+
+            fn switching(&self, t: f64, x: &[f64]) -> f64 {
+                self.contact_switch(t, x)
+            }
+
+            #[inline(always)]
+            fn forcing(&self, t: f64) -> Forcing {
+                self.excitation(t).to_array()
+            }
+
+            #[inline]
+            fn rhs_forced(&self, _t: f64, f: &Forcing, x: &[f64; $n], dx: &mut [f64; $n]) {
+                self.rhs_blocks(&Excitation::from_array(f), x, dx);
+            }
+
+            #[inline]
+            fn switching_forced(&self, _t: f64, f: &Forcing, x: &[f64]) -> f64 {
+                self.switching_with(&Excitation::from_array(f), x)
+            }
+        }
+    };
+}
+
+forced_system!(10);
+forced_system!(20);
+forced_system!(110);
 
 #[cfg(test)]
 mod tests {

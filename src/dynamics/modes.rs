@@ -196,7 +196,8 @@ mod tests {
         let s = OrbitSettings::from_config(&cfg);
         let omega = 1.2;
         let o = run_orbit(&model, &s, omega, &x0);
-        let m = gear_monodromy(&model, omega, s.tol, 0.0, &o.final_state, 1, true).unwrap();
+        let m =
+            gear_monodromy(&model, omega, s.method, s.tol, 0.0, &o.final_state, 1, true).unwrap();
         let split = split_multipliers(&model, &m).unwrap();
         assert_eq!((split.all.len(), split.coupled), (10, 4));
         let t = std::f64::consts::TAU / omega;

@@ -24,8 +24,9 @@
 //! class `failed`; `run_orbit` never panics.
 
 use super::classify::{classify, lle_ambiguous, settled_period, OrbitClass, Verification};
-use super::dp5::{Dp5, IntegrationError, Tolerances};
+use super::dp5::{IntegrationError, Tolerances};
 use super::floquet::{critical, fundamental_matrix, Critical, Monodromy};
+use super::integrator::{Integrator, Method};
 use super::lyapunov::{renormalise, LleAccumulator};
 use super::model::{Model, DIM};
 use super::modes::split_multipliers;
@@ -39,6 +40,8 @@ use std::f64::consts::TAU;
 /// settings (`[dynamics.record]`, used as they are).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrbitSettings {
+    /// The integrator (`dynamics.integrator.method`).
+    pub method: Method,
     /// Integrator tolerances; `max_steps` is the budget of the whole Ω.
     pub tol: Tolerances,
     /// Locate the contact kinks p̄ = ±1 as integrator events.
@@ -63,6 +66,7 @@ impl OrbitSettings {
     pub fn from_config(cfg: &DynamicsConfig) -> OrbitSettings {
         let i = &cfg.integrator;
         OrbitSettings {
+            method: i.method,
             tol: Tolerances {
                 rtol: i.rtol,
                 atol: i.atol,
@@ -291,7 +295,7 @@ impl Progress {
         self.accepted + self.rejected
     }
 
-    fn add<const N: usize>(&mut self, dp: &Dp5<N>) {
+    fn add<const N: usize>(&mut self, dp: &Integrator<N>) {
         self.accepted += dp.accepted();
         self.rejected += dp.rejected();
     }
@@ -376,9 +380,11 @@ fn failed(omega: f64, pr: Progress, e: DynamicsError) -> Orbit {
 
 /// Monodromy of the gear model over `periods` forcing periods from state `x0` at `tau0` (a
 /// section), restricted to the model's active components.
+#[allow(clippy::too_many_arguments)]
 pub fn gear_monodromy(
     model: &Model,
     omega: f64,
+    method: Method,
     tol: Tolerances,
     tau0: f64,
     x0: &[f64; DIM],
@@ -386,7 +392,7 @@ pub fn gear_monodromy(
     events: bool,
 ) -> Result<Monodromy, IntegrationError> {
     let tau1 = tau0 + periods as f64 * TAU / omega;
-    let full = fundamental_matrix::<_, 110>(&model.at(omega), tau0, x0, tau1, tol, events)?;
+    let full = fundamental_matrix::<_, 110>(&model.at(omega), method, tau0, x0, tau1, tol, events)?;
     Ok(full.restricted(model.active()))
 }
 
@@ -430,6 +436,7 @@ fn run(
         let m = gear_monodromy(
             model,
             omega,
+            s.method,
             remaining(s, pr),
             tau_end,
             &pr.state,
@@ -480,7 +487,7 @@ fn transient(
     pr: &mut Progress,
 ) -> Result<u64, DynamicsError> {
     let sys = model.at(omega);
-    let mut dp = Dp5::new(&sys, 0.0, &pr.state, remaining(s, pr), DIM);
+    let mut dp = Integrator::new(s.method, &sys, 0.0, &pr.state, remaining(s, pr), DIM);
     dp.set_events(s.events);
     dp.set_norm_count(model.active().len());
     let min_window = 3 * SETTLE_EVERY as usize;
@@ -554,7 +561,7 @@ fn decide(
 /// The record from section `k0` on, with the tangent vector: it can be advanced more than
 /// once (the record extension), carrying state, tangent, exponent and statistics on.
 struct Recorder {
-    dp: Dp5<20>,
+    dp: Integrator<20>,
     out: [f64; 2 * DIM],
     k0: u64,
     periods: u64,
@@ -575,7 +582,7 @@ impl Recorder {
         for &i in act {
             z[DIM + i] = 1.0 / (act.len() as f64).sqrt();
         }
-        let mut dp = Dp5::new(&sys, tau0, &z, remaining(s, pr), DIM);
+        let mut dp = Integrator::new(s.method, &sys, tau0, &z, remaining(s, pr), DIM);
         dp.set_events(s.events);
         dp.set_norm_count(model.active().len());
         let n = s.record.recorded_periods as usize;

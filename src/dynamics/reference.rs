@@ -9,14 +9,18 @@
 //! - Mathieu x″ + (a − 2q cos 2t) x = 0 (period π): points of the stability chart, and the
 //!   characteristic values a0, b1, a1, b2, a2 at q = 1 (Abramowitz & Stegun Table 20.1) as
 //!   stability boundaries.
-//! - A smooth problem with a closed form ([`Smooth`]) for the order of DP5 and its dense
-//!   output.
+//! - A smooth problem with a closed form ([`Smooth`]) for the orders of DP5 and DOP853 and
+//!   their dense outputs.
 //! - The Arenstorf orbit of the restricted three-body problem at rtol = atol = 1e-7: the
 //!   step, rejection and evaluation counts of Hairer's `dopri5.f` ([`arenstorf`]), which pin
 //!   the integrator's controller to DOPRI5's.
+//! - The Van der Pol oscillator with ε = 1e-3 at rtol = atol = 1e-9: the step counts of
+//!   Hairer's `dop853.f` as its driver `dr_dop853.f` prints them ([`vdpol`]), which pin the
+//!   DOP853 integrator to Hairer's.
 //! - The study's gear pair at the seed defaults ([`gear_seed`]), for benchmarks.
 
 use super::dp5::{Dp5, IntegrationError, Tolerances};
+use super::integrator::{Integrator, Method};
 use super::lyapunov::LleSchedule;
 use super::model::Model;
 use super::system::System;
@@ -344,6 +348,12 @@ pub fn smooth_exact(t: f64) -> [f64; 3] {
 /// Global error (max norm) of DP5 at fixed step h on [`Smooth`] at t_end: tolerances so
 /// loose that nothing is rejected, every step of size h. Halving h divides it by ≈ 2⁵.
 pub fn smooth_fixed_step_error(h: f64, t_end: f64) -> f64 {
+    smooth_fixed_step_error_of(Method::Dp5, h, t_end)
+}
+
+/// [`smooth_fixed_step_error`] for `method`: halving h divides it by ≈ 2⁵ (DP5) or 2⁸
+/// (DOP853).
+pub fn smooth_fixed_step_error_of(method: Method, h: f64, t_end: f64) -> f64 {
     let tol = Tolerances {
         rtol: 1e3,
         atol: 1e3,
@@ -351,7 +361,7 @@ pub fn smooth_fixed_step_error(h: f64, t_end: f64) -> f64 {
         h_max: h,
         max_steps: u64::MAX,
     };
-    let mut dp = Dp5::new(&Smooth, 0.0, &smooth_exact(0.0), tol, 3);
+    let mut dp = Integrator::new(method, &Smooth, 0.0, &smooth_exact(0.0), tol, 3);
     let n = (t_end / h).round() as usize;
     for _ in 0..n {
         dp.set_step(h);
@@ -426,5 +436,62 @@ pub fn arenstorf() -> ArenstorfReference {
         rejected: 22,
         evaluations: 1442,
         y_end: [0.9940021016, 0.8911185692e-5],
+    }
+}
+
+/// The Van der Pol oscillator in Hairer's scaling: y1′ = y2, y2′ = ((1 − y1²) y2 − y1)/ε.
+#[derive(Debug, Clone, Copy)]
+pub struct VanDerPol {
+    /// ε.
+    pub eps: f64,
+}
+
+impl System<2> for VanDerPol {
+    fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = ((1.0 - y[0] * y[0]) * y[1] - y[0]) / self.eps;
+    }
+}
+
+/// Hairer's DOP853 test: what `dop853.f` reports on Van der Pol's equation.
+#[derive(Debug, Clone, Copy)]
+pub struct VdpolReference {
+    /// The problem.
+    pub system: VanDerPol,
+    /// Initial state.
+    pub y0: [f64; 2],
+    /// End time.
+    pub t_end: f64,
+    /// rtol = atol.
+    pub tol: f64,
+    /// Steps attempted, `dop853.f`'s NSTEP.
+    pub steps: u64,
+    /// Accepted steps, NACCPT.
+    pub accepted: u64,
+    /// Rejected steps after the first accepted one, NREJCT.
+    pub rejected: u64,
+    /// Right-hand-side evaluations without dense output: 2 for the starting step, 11 per
+    /// attempted step and 1 more per accepted one. The driver's printed NFCN, 17552, adds
+    /// 3 for each of its 19 dense outputs (IOUT = 3, output every 0.1).
+    pub evaluations: u64,
+    /// y1, y2 at t_end as the driver prints them (10 significant digits).
+    pub y_end: [f64; 2],
+}
+
+/// Van der Pol with ε = 1e-3 from (2, 0) to t = 2 at rtol = atol = 1e-9, as Hairer's driver
+/// `dr_dop853.f` runs `dop853.f` (automatic starting step, h_max = t_end, the last step
+/// shortened to end at t_end, Hairer's controller): fcn = 17552, step = 1468, accpt = 1345,
+/// rejct = 122, y(2) = (0.1763234540e+01, −0.8356886819e+00).
+pub fn vdpol() -> VdpolReference {
+    VdpolReference {
+        system: VanDerPol { eps: 1e-3 },
+        y0: [2.0, 0.0],
+        t_end: 2.0,
+        tol: 1e-9,
+        steps: 1468,
+        accepted: 1345,
+        rejected: 122,
+        evaluations: 17552 - 3 * 19,
+        y_end: [1.763234540, -0.8356886819],
     }
 }

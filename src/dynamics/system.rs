@@ -2,6 +2,16 @@
 //! right-hand side x′ = f(t, x) of fixed dimension N with an optional switching function for
 //! event location (MODEL.md §9: the kinks p̄ = ±1). Depends on nothing but `std`, so the
 //! numerics below it can be tested on Lorenz as well as on the gear model.
+//!
+//! A right-hand side whose explicit time dependence is costly (the gear model's forcing
+//! k̄(Ωτ), ḡ(Ωτ), cos Ωτ) can split it off as [`System::forcing`]: the integrators make the
+//! forcing of every stage time of a step before the first stage (the times are known then,
+//! so the evaluations are independent of each other and of the stages) and share one between
+//! stages at the same time (DP5's last two, DOP853's last stage and end derivative) and the
+//! switching function at the step's end.
+
+/// What [`System::forcing`] returns: up to four numbers that depend on t alone.
+pub type Forcing = [f64; 4];
 
 /// A right-hand side x′ = f(t, x) of fixed dimension N (the gear model and the reference
 /// problems implement it).
@@ -13,5 +23,24 @@ pub trait System<const N: usize> {
     /// event location, [`super::dp5::Dp5::set_events`]); the default never changes sign.
     fn switching(&self, _t: f64, _x: &[f64]) -> f64 {
         1.0
+    }
+
+    /// The part of f that depends on t alone, made once per evaluation time (default:
+    /// nothing; [`System::rhs_forced`] then is [`System::rhs`]).
+    #[inline(always)]
+    fn forcing(&self, _t: f64) -> Forcing {
+        [0.0; 4]
+    }
+
+    /// f(t, x) into `dx` with `forcing` = [`System::forcing`]`(t)` made beforehand.
+    #[inline(always)]
+    fn rhs_forced(&self, t: f64, _forcing: &Forcing, x: &[f64; N], dx: &mut [f64; N]) {
+        self.rhs(t, x, dx)
+    }
+
+    /// [`System::switching`] with `forcing` = [`System::forcing`]`(t)` made beforehand.
+    #[inline(always)]
+    fn switching_forced(&self, t: f64, _forcing: &Forcing, x: &[f64]) -> f64 {
+        self.switching(t, x)
     }
 }

@@ -16,6 +16,7 @@ use super::series::{BranchKind, Point, Series};
 use crate::dynamics::classify::{classify, detect_period};
 use crate::dynamics::dp5::{Dp5, Tolerances};
 use crate::dynamics::floquet::{eigenvalues, fundamental_matrix};
+use crate::dynamics::integrator::Method;
 use crate::dynamics::{OrbitClass, System};
 use std::f64::consts::TAU;
 
@@ -224,6 +225,7 @@ impl Probe for Duffing {
         let multipliers = if class == OrbitClass::Periodic {
             fundamental_matrix::<_, 6>(
                 &sys,
+                Method::Dp5,
                 t_end,
                 &x,
                 t_end + n as f64 * period,

@@ -177,16 +177,18 @@ fn failures_are_values() {
     assert_eq!(o.class.code(), 5);
 }
 
-/// The adaptive transient at work (issue 3, fact b): with f_m = 0.1 at Ω = 1.865 the motion
+/// The adaptive transient at work (issue 3, fact b): with f_m = 0.1 at Ω = 1.845 the motion
 /// is chaotic for about 1700 periods and then settles on P-3. A fixed 1000-period transient
 /// labels it chaotic; the default (up to 3000, ended by the repetition test) finds P-3 with
 /// the stable orbit's exponent −c̄/2. (How long a chaotic transient lasts depends on the
 /// exact step sequence: when the integrator's kink look-ahead changed it, Ω = 1.85 — chaotic
-/// for 2688 periods before — stayed chaotic past 3000, so the test moved to 1.865.)
+/// for 2688 periods before — stayed chaotic past 3000, so the test moved to 1.865; when the
+/// forcing became a table (issue 24: the same k̄, ḡ to round-off) the transient at 1.865
+/// fell from 1744 to 832 periods, so it moved to 1.845: 1728.)
 #[test]
 fn adaptive_transient_outlasts_transient_chaos() {
     let (model, mut s, x0, _) = setup("[dynamics]\nf_m = 0.1\n");
-    let o = run_orbit(&model, &s, 1.865, &x0);
+    let o = run_orbit(&model, &s, 1.845, &x0);
     assert_eq!(
         (o.class, o.period),
         (OrbitClass::Periodic, 3),
@@ -199,6 +201,6 @@ fn adaptive_transient_outlasts_transient_chaos() {
     assert!((o.lle_per_tau + 0.005).abs() < 0.001, "{}", o.lle_per_tau);
     assert!(o.floquet_max_abs < 1.0);
     s.record.transient_max_periods = 1000;
-    let fixed = run_orbit(&model, &s, 1.865, &x0);
+    let fixed = run_orbit(&model, &s, 1.845, &x0);
     assert_eq!(fixed.class, OrbitClass::Chaotic, "{}", fixed.class_label());
 }
