@@ -29,7 +29,7 @@ pub use floquet::Critical;
 pub use integrator::{Integrator, Method};
 pub use model::Model;
 pub use orbit::{
-    initial_state, run_orbit, run_orbit_traced, DynamicsError, Orbit, OrbitSettings, OrbitStatus,
-    Trace,
+    initial_state, mesh_force_samples, run_orbit, run_orbit_traced, DynamicsError, Orbit,
+    OrbitSettings, OrbitStatus, Trace,
 };
 pub use system::System;

@@ -11,19 +11,22 @@
 //! | `lubricant.rs` | Roelands–Houpert viscosity, Dowson–Higginson density, derivatives | §4 |
 //! | `rheology.rs` | Newtonian / Ree–Eyring flow across the film: τ1, u(z), flux, Yang–Wen integrals | §5 |
 //! | `deformation.rs` | exact log-kernel influence coefficients (piecewise-linear pressure) | §5 |
-//! | `reynolds.rs` | the discrete generalised Reynolds system, load balance, cavitation; its Jacobian | §5 |
+//! | `grid.rs` | the contact's scales and uniform grid, the domain rule, interpolation on it | §5 |
+//! | `reynolds.rs` | the discrete generalised Reynolds system, load balance, cavitation; its Jacobian; the pressure unknowns and the Newton step | §5 |
 //! | `dense.rs` | dense LU for the Newton steps | — |
 //! | `thermal.rs` | energy equation across the film (conservative finite volumes), Jaeger moving-source surface temperatures, heat budget | §5 |
 //! | `station.rs` | one station of the energy equation, solved implicitly with its dissipation | §5 |
 //! | `line.rs` | [`LineSolver`]: the Newton iteration on the pressures; [`FilmSolution`] | §5, §7 |
-//! | `coupling.rs` | the outer temperature iteration: Anderson, damping restarts, divergence vs runaway | §5 |
+//! | `coupling.rs` | the outer temperature iteration of both solvers: Anderson, damping restarts, the station and heat-budget guards, divergence vs runaway | §5, §6 |
+//! | `line_coupling.rs` | [`LineSolver`]'s side of it: the energy sweep over the grid, Newton after each update | §5 |
 //! | `continuation.rs` | fallbacks of a failed solve: a finer film, continuation in speed | §5 |
+//! | `ladder.rs` | [`film_ladder`]: the finer films a failed thermal film moves to (11 → 21 → 41), for the solver and the chain | §5 |
 //! | `anderson.rs` | Anderson acceleration of the outer temperature iteration | — |
 //! | `map.rs` | [`map::run_map`]: the solver over the (u_e, SR) plane (`gearsweep tehl map`) | §5 |
 //! | `contact.rs` | [`LineContact`]: the operating point a solve takes | §3, §5 |
 //! | `closed_form.rs` | Hertz, the dimensionless groups, Moes' h_c: the closed forms the solver starts from | §5 |
 //! | `reference.rs` | the test oracles: Martin, Pan–Hamrock, Moes, Blok, thermal reduction factors; validation cases | §5, §6 |
-//! | `report.rs` | [`LineReport`]: a solve in engineering units next to the reference formulas | §5 |
+//! | `report.rs` | [`LineReport`]: a solve in engineering units next to the reference formulas; [`ReportSummary`], the keys it shares with [`PointReport`] | §5, §6 |
 //! | `contact.rs` | [`PointContact`]: a point (elliptical) contact's load, R_x, R_y, speeds | §6 |
 //! | `dcfft.rs` | Boussinesq deformation by DC-FFT (zero-padded FFT convolution) | §6 |
 //! | `multigrid.rs` | FAS/FMG multigrid for the 2-D Reynolds equation: line Gauss–Seidel and Jacobi distributive relaxation | §6 |
@@ -70,7 +73,10 @@ mod coupling;
 mod dcfft;
 mod deformation;
 mod dense;
+mod grid;
+mod ladder;
 mod line;
+mod line_coupling;
 pub mod lubricant;
 pub mod map;
 mod multigrid;
@@ -84,12 +90,14 @@ mod station;
 pub mod thermal;
 
 pub use contact::{LineContact, PointContact};
+pub use coupling::ThermalProgress;
+pub use ladder::{film_ladder, finer_film, on_film};
 pub use line::{FilmProfiles, FilmSolution, LineSolver};
 pub use lubricant::Lubricant;
 pub use multigrid::CycleRecord;
 pub use point::{PointError, PointProfiles, PointSolution, PointSolver};
 pub use point_report::{FilmMinimum, GridUsed, PointReport};
-pub use report::LineReport;
+pub use report::{LineReport, ReportSummary};
 pub use thermal::HeatBudget;
 
 /// Why a line-contact solve failed. Never a panic: every failure is one of these, with the

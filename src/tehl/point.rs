@@ -11,12 +11,14 @@
 //! Method: FAS multigrid with a full-multigrid start (`multigrid.rs`) from the dry Hertz
 //! pressure on the coarsest grid with H00 placing the central film at Nijenbanning's h_c;
 //! V-cycles on the finest grid until the mean residual and the load residual are below
-//! `tehl.point.tolerance` and `tolerance_load`. Thermal: the line solver's outer iteration —
-//! T ← AA(T, G(T)) with Anderson acceleration (`anderson.rs`), G one sweep of the line
-//! solver's energy equation (`Thermal::sweep`: convection along x, conduction across the
-//! film, the implicit station solve with its shear stress and Poiseuille flux, Jaeger's
-//! moving-source surface temperatures) on each line y = const at the current pressures —
-//! with V-cycles bringing the pressures back to convergence after each update.
+//! `tehl.point.tolerance` and `tolerance_load`. Thermal: the line solver's outer iteration,
+//! the one of `coupling.rs` with its guards (damping restarts, the station and heat-budget
+//! tests, runaway told apart from divergence) — T ← AA(T, G(T)) with Anderson acceleration
+//! (`anderson.rs`), G one sweep of the line solver's energy equation (`Thermal::sweep`:
+//! convection along x, conduction across the film, the implicit station solve with its
+//! shear stress and Poiseuille flux, Jaeger's moving-source surface temperatures) on each
+//! line y = const at the current pressures — with V-cycles bringing the pressures back to
+//! convergence after each update.
 //!
 //! The energy equation in x, y, z: each grid line y = const is one march of the line
 //! solver's energy equation (the heat convected along x by u(x, y, z), conducted across z,
@@ -31,14 +33,15 @@
 //! The problem is symmetric in y: the temperatures are solved on the lines y ≥ 0 and mirrored.
 //! Allocation: [`PointSolver::new`] allocates every buffer; a solve allocates nothing.
 
-use super::anderson::Anderson;
 use super::closed_form::{hertz_point, nijenbanning_h_c, point_groups};
 use super::contact::PointContact;
+use super::coupling::{self, CoupledFilm, Coupling, CouplingParams, ThermalProgress};
+use super::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use super::lubricant::Lubricant;
 use super::multigrid::{central_value, CycleRecord, Multigrid, Physics};
 use super::rheology::{Column, Law};
-use super::thermal::{HeatBudget, SweepInput, Thermal};
-use crate::config::{Rheology, SolidTemperature, TehlConfig};
+use super::thermal::{HeatBudget, NodeState, SweepContact, SweepFields, SweepInput, Thermal};
+use crate::config::{Rheology, TehlConfig};
 use serde::Serialize;
 
 /// Why a point-contact solve failed. Never a panic.
@@ -78,29 +81,39 @@ pub enum PointError {
         /// R_y, m.
         ry_m: f64,
     },
-    /// The temperature field stopped changing while a station of the energy equation was
-    /// left without a root (its scaled residual above `tehl.tolerance_t_k`): not a solution
-    /// (the line solver's "a station without a root", `coupling.rs`).
+    /// The temperature iteration did not settle (`coupling.rs`, the line solver's
+    /// `TehlError::ThermalDiverged`): a numerical failure, with its history. `reason`:
+    /// "stalled", "too many updates" (`tehl.point.max_thermal_updates`), "film over the
+    /// temperature limit", "a station without a root" (the field stopped changing with a
+    /// station of the energy equation left at a residual above `tehl.tolerance_t_k`: try
+    /// more layers, `tehl.film_layers`) or "heat budget not closed".
     #[error(
-        "point TEHL temperature iteration stopped after {updates} updates with a station of \
-         the energy equation left at a residual of {station_residual_k:.2e} K (last \
-         temperature change {residual_t_k:.3e} K) at F = {load_n:.6e} N, {layers} film \
-         layers: try more layers (tehl.film_layers)"
+        "point TEHL temperature iteration diverged ({reason}) after {} updates at \
+         F = {load_n:.6e} N: last temperature change {:.3e} K, smallest {:.3e} K at update \
+         {}, hottest film {:.1} K, largest station residual {station_residual_k:.2e} K, \
+         {layers} film layers",
+        .progress.updates,
+        .progress.change_k,
+        .progress.best_change_k,
+        .progress.best_update,
+        .progress.max_temperature_k
     )]
-    StationWithoutRoot {
-        /// Temperature updates done.
-        updates: usize,
-        /// Largest scaled station residual, K.
+    ThermalDiverged {
+        /// Which test stopped it.
+        reason: &'static str,
+        /// The iteration's history.
+        progress: ThermalProgress,
+        /// Largest scaled residual a station of the energy equation was left at in the last
+        /// update, over all rows, K.
         station_residual_k: f64,
-        /// Last largest temperature change, K.
-        residual_t_k: f64,
-        /// Load, N.
-        load_n: f64,
         /// Layers across the film.
         layers: usize,
+        /// Load, N.
+        load_n: f64,
     },
-    /// The film temperature exceeded `tehl.max_temperature_k`, or the iterate lost its
-    /// numbers.
+    /// A physical thermal runaway: the hottest film temperature of the energy sweep rose at
+    /// every one of the last `coupling::RISING_UPDATES` updates and passed
+    /// `tehl.max_temperature_k`.
     #[error(
         "point TEHL thermal runaway after {updates} temperature updates: film temperature \
          {max_temperature_k:.1} K (limit {limit_k} K) at F = {load_n:.6e} N"
@@ -206,39 +219,6 @@ pub struct PointProfiles {
     pub t_film_k: Vec<f64>,
 }
 
-/// Row work space of the temperature map and the summary.
-#[derive(Debug, Clone)]
-struct RowFields {
-    h_m: Vec<f64>,
-    p_pa: Vec<f64>,
-    g: Vec<f64>,
-    qp: Vec<f64>,
-    qface: Vec<f64>,
-    u: Vec<f64>,
-    rho: Vec<f64>,
-    tau_mid: Vec<f64>,
-    /// Filled fraction of the gap for the energy sweep: 1 (the point solver's energy
-    /// equation takes the whole gap as filled, as before the line solver's streamers).
-    fill: Vec<f64>,
-}
-
-impl RowFields {
-    fn new(nx: usize, nz: usize) -> Self {
-        let z = |n: usize| vec![0.0; n];
-        RowFields {
-            h_m: z(nx),
-            p_pa: z(nx),
-            g: z(nx),
-            qp: z(nx),
-            qface: z(nx),
-            u: z(nx * nz),
-            rho: z(nx * nz),
-            tau_mid: z(nx),
-            fill: vec![1.0; nx],
-        }
-    }
-}
-
 /// The point-contact solver: settings, the multigrid levels and every work buffer.
 #[derive(Debug, Clone)]
 pub struct PointSolver {
@@ -246,11 +226,18 @@ pub struct PointSolver {
     mg: Multigrid,
     nz: usize,
     thermal: Thermal,
-    anderson: Anderson,
+    /// The outer temperature iteration's buffers over the rows y ≥ 0 (`coupling.rs`).
+    outer: Coupling,
     col: Column,
-    rows: RowFields,
-    temp_entry: Vec<f64>,
-    temp_map: Vec<f64>,
+    /// The flow of the row being swept (the energy equation takes the whole gap as filled).
+    rows: SweepFields,
+    /// Poiseuille flux through the faces of that row, kg/(m s).
+    qface: Vec<f64>,
+    /// One row's temperatures, for the summary's sweep of each row.
+    row_scratch: Vec<f64>,
+    /// The finest grid's pressures and gap H00 of the best temperature field so far.
+    p_best: Vec<f64>,
+    h00_best: f64,
     ph: Physics,
     contact: PointContact,
     hertz_k: f64,
@@ -274,11 +261,13 @@ impl PointSolver {
             mg,
             nz,
             thermal: Thermal::new(n, nz),
-            anderson: Anderson::new(half, settings.anderson_depth),
+            outer: Coupling::new(half, settings.anderson_depth),
             col: Column::new(nz),
-            rows: RowFields::new(n, nz),
-            temp_entry: vec![0.0; half],
-            temp_map: vec![0.0; half],
+            rows: SweepFields::new(n, nz),
+            qface: vec![0.0; n],
+            row_scratch: vec![0.0; n * nz],
+            p_best: vec![0.0; n * n],
+            h00_best: 0.0,
             station_residual_k: 0.0,
             ph: Physics {
                 a: 1.0,
@@ -338,7 +327,18 @@ impl PointSolver {
         if !thermal {
             return Ok(self.finish(lub, 0, 0.0));
         }
-        self.thermal_loop(lub)
+        self.ph.thermal = true;
+        let (cfg, pc) = (&self.cfg, &self.cfg.point);
+        let prm = CouplingParams {
+            relaxation: cfg.thermal_relaxation,
+            min_relaxation: MIN_RELAXATION,
+            tolerance_t_k: cfg.tolerance_t_k,
+            max_temperature_k: cfg.max_temperature_k,
+            budget: pc.max_thermal_updates,
+            stall_updates: cfg.thermal_stall_updates,
+            heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
+        };
+        coupling::iterate(self, lub, &prm, true)
     }
 
     /// Validate, set the scales, the domain and every level's kernel.
@@ -450,59 +450,6 @@ impl PointSolver {
         }
     }
 
-    /// The outer temperature iteration (module doc).
-    fn thermal_loop(&mut self, lub: &Lubricant) -> Result<PointSolution, PointError> {
-        self.ph.thermal = true;
-        self.anderson.reset();
-        let beta = self.cfg.thermal_relaxation;
-        let pc = self.cfg.point.clone();
-        let mut pressure_ok = true;
-        for update in 1..=pc.max_thermal_updates {
-            let off = self.half_offset();
-            let top = self.mg.levels.len() - 1;
-            self.temp_entry
-                .copy_from_slice(&self.mg.levels[top].temp[off..]);
-            let change = self.temperature_map(lub);
-            if change < self.cfg.tolerance_t_k && pressure_ok {
-                if self.station_residual_k > self.cfg.tolerance_t_k {
-                    return Err(PointError::StationWithoutRoot {
-                        updates: update,
-                        station_residual_k: self.station_residual_k,
-                        residual_t_k: change,
-                        load_n: self.contact.load_n,
-                        layers: self.nz,
-                    });
-                }
-                let top_lv = &mut self.mg.levels[top];
-                top_lv.temp[off..].copy_from_slice(&self.temp_entry);
-                self.mirror_temperatures();
-                return Ok(self.finish(lub, update, change));
-            }
-            self.temp_map
-                .copy_from_slice(&self.mg.levels[top].temp[off..]);
-            let out = &mut self.mg.levels[top].temp[off..];
-            self.anderson
-                .step(&self.temp_entry, &self.temp_map, beta, out);
-            self.check_temperatures(lub, update)?;
-            self.mirror_temperatures();
-            let rec = match self.converge(lub, pc.thermal_cycles, change) {
-                Ok(r) => r,
-                Err(PointError::NotConverged { .. }) => {
-                    let top = self.mg.levels.len() - 1;
-                    self.mg.measure(top, lub, &self.ph)
-                }
-                Err(e) => return Err(e),
-            };
-            pressure_ok = self.is_converged(&rec);
-            if self.cycles > pc.max_cycles + pc.max_thermal_updates * pc.thermal_cycles {
-                return Err(self.not_converged(&rec, change));
-            }
-        }
-        let top = self.mg.levels.len() - 1;
-        let rec = self.mg.measure(top, lub, &self.ph);
-        Err(self.not_converged(&rec, f64::NAN))
-    }
-
     /// Index of the first temperature of the centre row (y = 0).
     fn half_offset(&self) -> usize {
         let lv = self.mg.finest();
@@ -521,25 +468,6 @@ impl PointSolver {
         }
     }
 
-    /// Floor the temperatures at T0 and stop a runaway.
-    fn check_temperatures(&mut self, lub: &Lubricant, updates: usize) -> Result<(), PointError> {
-        let off = self.half_offset();
-        let mut tmax = f64::NEG_INFINITY;
-        for t in self.mg.finest_mut().temp[off..].iter_mut() {
-            *t = t.max(lub.t0_k);
-            tmax = tmax.max(*t);
-        }
-        if tmax.is_nan() || tmax > self.cfg.max_temperature_k {
-            return Err(PointError::ThermalRunaway {
-                updates,
-                max_temperature_k: tmax,
-                limit_k: self.cfg.max_temperature_k,
-                load_n: self.contact.load_n,
-            });
-        }
-        Ok(())
-    }
-
     /// G(T): one energy sweep on every line y ≥ 0 at the current pressures (into the finest
     /// level's temperatures); the largest change, K.
     fn temperature_map(&mut self, lub: &Lubricant) -> f64 {
@@ -550,8 +478,8 @@ impl PointSolver {
         self.station_residual_k = 0.0;
         for j in ny / 2..ny {
             self.row_fields(lub, j, true);
-            let (lv, rows, ph) = (&mut self.mg.levels[top], &self.rows, &self.ph);
-            let inp = sweep_input(rows, ph, lv.hx, &self.cfg);
+            let lv = &mut self.mg.levels[top];
+            let inp = row_input(&self.rows, &self.ph, lv.hx, &self.cfg);
             let (nx, nz) = (lv.nx, self.nz);
             let t = &mut lv.temp[j * nx * nz..(j + 1) * nx * nz];
             let off = (j - ny / 2) * nx * nz;
@@ -559,7 +487,7 @@ impl PointSolver {
             self.station_residual_k = self
                 .station_residual_k
                 .max(self.thermal.worst_station_residual_k());
-            for (a, b) in t.iter().zip(&self.temp_entry[off..off + nx * nz]) {
+            for (a, b) in t.iter().zip(&self.outer.entry()[off..off + nx * nz]) {
                 change = change.max((a - b).abs());
             }
         }
@@ -572,40 +500,28 @@ impl PointSolver {
     /// mid-film shear stress.
     fn row_fields(&mut self, lub: &Lubricant, j: usize, thermal: bool) {
         let (ph, nz) = (self.ph, self.nz);
+        let contact = sweep_contact(&ph);
         let lv = self.mg.finest();
         let nx = lv.nx;
-        let r = &mut self.rows;
         let gfac = ph.p_h / (ph.a * lv.hx);
         for i in 0..nx - 1 {
             let c = j * nx + i;
             let e = 0.5 * (lv.ex[c] + lv.ex[c + 1]);
-            r.qface[i] = -e * (lv.p[c + 1] - lv.p[c]) * ph.qs / lv.hx;
+            self.qface[i] = -e * (lv.p[c + 1] - lv.p[c]) * ph.qs / lv.hx;
         }
         for i in 0..nx {
             let c = j * nx + i;
             let (fl, fr) = (i.saturating_sub(1), i.min(nx - 2));
-            let qp = 0.5 * (r.qface[fl] + r.qface[fr]);
-            let (p, h) = (ph.p_h * lv.p[c], ph.hs * lv.h[c].max(1e-3 * ph.h_ref));
             let (il, ir) = (i.saturating_sub(1), (i + 1).min(nx - 1));
-            let g0 = gfac * (lv.p[j * nx + ir] - lv.p[j * nx + il]) / (ir - il) as f64;
-            if thermal {
-                self.col
-                    .set_properties(lub, p, &lv.temp[c * nz..(c + 1) * nz]);
-            } else {
-                self.col.set_uniform(lub, p, lub.t0_k);
-            }
-            let g = self
-                .col
-                .solve_poiseuille_flux(ph.law, h, g0, ph.u1, ph.u2, qp);
-            r.h_m[i] = h;
-            r.p_pa[i] = p;
-            r.g[i] = g;
-            r.qp[i] = qp;
-            self.col.velocity(&mut r.u[i * nz..(i + 1) * nz]);
-            for k in 0..nz {
-                r.rho[i * nz + k] = self.col.density(k);
-            }
-            r.tau_mid[i] = self.col.tau1() + 0.5 * h * g;
+            let state = NodeState {
+                p_pa: ph.p_h * lv.p[c],
+                h_m: ph.hs * lv.h[c].max(1e-3 * ph.h_ref),
+                g0_pa_per_m: gfac * (lv.p[j * nx + ir] - lv.p[j * nx + il]) / (ir - il) as f64,
+                qp_kg_per_m_s: 0.5 * (self.qface[fl] + self.qface[fr]),
+            };
+            let temps = thermal.then(|| &lv.temp[c * nz..(c + 1) * nz]);
+            self.rows
+                .set_node(i, &mut self.col, lub, &contact, state, temps);
         }
     }
 
@@ -627,18 +543,18 @@ impl PointSolver {
             self.row_fields(lub, j, thermal);
             let lv = &self.mg.levels[top];
             for i in 0..nx {
-                traction += self.rows.tau_mid[i] * area;
+                traction += self.rows.tau_mid()[i] * area;
             }
             if thermal && j >= ny / 2 {
                 let w = if j == ny / 2 { 1.0 } else { 2.0 } * ph.a * hy;
-                let inp = sweep_input(&self.rows, &ph, hx, &self.cfg);
+                let inp = row_input(&self.rows, &ph, hx, &self.cfg);
                 let t = &lv.temp[j * nx * nz..(j + 1) * nx * nz];
                 // the dissipation of this row: one sweep on a copy would allocate; the
                 // budget of the converged field uses the last sweep's dissipation per row,
                 // so re-run the sweep on the row (it is the fixed point: changes ~ tolerance)
-                self.temp_map[..nx * nz].copy_from_slice(t);
-                self.thermal.sweep(lub, &inp, &mut self.temp_map[..nx * nz]);
-                let b = self.thermal.budget(lub, &inp, &self.temp_map[..nx * nz]);
+                self.row_scratch.copy_from_slice(t);
+                self.thermal.sweep(lub, &inp, &mut self.row_scratch);
+                let b = self.thermal.budget(lub, &inp, &self.row_scratch);
                 heat.generated_w_per_m += w * b.generated_w_per_m;
                 heat.to_solids_w_per_m += w * b.to_solids_w_per_m;
                 heat.convected_w_per_m += w * b.convected_w_per_m;
@@ -766,26 +682,114 @@ impl PointSolver {
     }
 }
 
-/// The line solver's sweep input for one row of the point contact: the energy equation from
-/// the second node on (oil enters at T0), the gap filled, the surfaces as `tehl.solid_temperature`.
-fn sweep_input<'a>(r: &'a RowFields, ph: &Physics, hx: f64, cfg: &TehlConfig) -> SweepInput<'a> {
-    SweepInput {
-        first: 1,
-        fill: &r.fill,
-        ambient_surfaces: cfg.solid_temperature == SolidTemperature::Ambient,
-        dx_m: ph.a * hx,
-        h_m: &r.h_m,
-        p_pa: &r.p_pa,
-        g_pa_per_m: &r.g,
-        qp_kg_per_m_s: &r.qp,
-        u: &r.u,
-        rho: &r.rho,
+/// The point solver's side of the outer temperature iteration (`coupling.rs`): G(T) one
+/// energy sweep on every row y ≥ 0 (the field the iteration works on; mirrored onto y < 0
+/// before the pressures use it), the pressures re-converged by at most
+/// `tehl.point.thermal_cycles` V-cycles after each update.
+impl CoupledFilm for PointSolver {
+    type Solution = PointSolution;
+    type Error = PointError;
+
+    fn parts(&mut self) -> (&mut Coupling, &mut [f64]) {
+        let off = self.half_offset();
+        let lv = self.mg.finest_mut();
+        (&mut self.outer, &mut lv.temp[off..])
+    }
+
+    fn begin_update(&mut self, _done: usize) {}
+
+    fn energy_sweep(&mut self, lub: &Lubricant) -> f64 {
+        self.temperature_map(lub)
+    }
+
+    fn worst_station_residual_k(&self) -> f64 {
+        self.station_residual_k
+    }
+
+    fn save_pressures(&mut self) {
+        let lv = self.mg.finest();
+        self.p_best.copy_from_slice(&lv.p);
+        self.h00_best = lv.h00;
+    }
+
+    fn restore_pressures(&mut self, lub: &Lubricant) -> bool {
+        self.mirror_temperatures();
+        let lv = self.mg.finest_mut();
+        lv.p.copy_from_slice(&self.p_best);
+        lv.h00 = self.h00_best;
+        let top = self.mg.levels.len() - 1;
+        let rec = self.mg.measure(top, lub, &self.ph);
+        self.is_converged(&rec)
+    }
+
+    fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, PointError> {
+        self.mirror_temperatures();
+        let pc = &self.cfg.point;
+        let (cycles, updates, max) = (pc.thermal_cycles, pc.max_thermal_updates, pc.max_cycles);
+        let rec = match self.converge(lub, cycles, change) {
+            Ok(r) => r,
+            Err(PointError::NotConverged { .. }) => {
+                let top = self.mg.levels.len() - 1;
+                self.mg.measure(top, lub, &self.ph)
+            }
+            Err(e) => return Err(e),
+        };
+        if self.cycles > max + updates * cycles {
+            return Err(self.not_converged(&rec, change));
+        }
+        Ok(self.is_converged(&rec))
+    }
+
+    fn restartable(e: &PointError) -> bool {
+        matches!(e, PointError::NotConverged { .. })
+    }
+
+    fn solution(
+        &mut self,
+        lub: &Lubricant,
+        updates: usize,
+        change: f64,
+    ) -> (PointSolution, HeatBudget) {
+        self.mirror_temperatures();
+        let sol = self.finish(lub, updates, change);
+        (sol, sol.heat)
+    }
+
+    fn diverged(&self, p: &ThermalProgress, reason: &'static str) -> PointError {
+        PointError::ThermalDiverged {
+            reason,
+            progress: *p,
+            station_residual_k: self.station_residual_k,
+            layers: self.nz,
+            load_n: self.contact.load_n,
+        }
+    }
+
+    fn runaway(&self, updates: usize, hottest: f64) -> PointError {
+        PointError::ThermalRunaway {
+            updates,
+            max_temperature_k: hottest,
+            limit_k: self.cfg.max_temperature_k,
+            load_n: self.contact.load_n,
+        }
+    }
+}
+
+/// The surfaces and the shear law of the contact as the energy sweep takes them.
+fn sweep_contact(ph: &Physics) -> SweepContact {
+    SweepContact {
         law: ph.law,
         u1: ph.u1,
         u2: ph.u2,
         a_m: ph.a,
-        min_peclet: cfg.solid_min_peclet,
     }
+}
+
+/// The line solver's sweep input for one row of the point contact: the energy equation from
+/// the second node on (oil enters at T0), the gap filled, the surfaces as
+/// `tehl.solid_temperature`.
+fn row_input<'a>(r: &'a SweepFields, ph: &Physics, hx: f64, cfg: &TehlConfig) -> SweepInput<'a> {
+    r.input(1, ph.a * hx, &sweep_contact(ph), cfg)
 }
 
 /// Reject contacts the solver cannot treat.
