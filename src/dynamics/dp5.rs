@@ -439,7 +439,8 @@ impl<const N: usize> Dp5<N> {
     }
 
     fn accept(&mut self, h: f64, err: f64, x_new: [f64; N]) -> Result<(), IntegrationError> {
-        if x_new.iter().any(|v| !v.is_finite()) {
+        // v·0 is NaN exactly when v is infinite or NaN: one pass without a branch per component.
+        if x_new.iter().fold(0.0, |acc, v| acc + v * 0.0).is_nan() {
             return Err(IntegrationError::NonFinite { t: self.t });
         }
         self.accepted += 1;
@@ -509,8 +510,10 @@ impl<const N: usize> Dp5<N> {
                     + A76 * k[5][i]);
         }
         sys.rhs_forced(t + h, &fc[4], x_new, &mut k[6]);
-        let mut sum = 0.0;
-        for i in 0..self.n_err {
+        // The scaled errors two components at a time (the divisions of a pair are independent,
+        // one packed division), summed one by one in component order.
+        let (atol, rtol) = (self.tol.atol, self.tol.rtol);
+        let scaled = |i: usize| {
             let e = h
                 * (E1 * k[0][i]
                     + E3 * k[2][i]
@@ -518,7 +521,22 @@ impl<const N: usize> Dp5<N> {
                     + E5 * k[4][i]
                     + E6 * k[5][i]
                     + E7 * k[6][i]);
-            let sk = self.tol.atol + self.tol.rtol * x[i].abs().max(x_new[i].abs());
+            // The larger magnitude by one comparison (`f64::max`'s NaN rule is not needed: a
+            // NaN here makes the error NaN either way, and the step is rejected).
+            let (a, b) = (x[i].abs(), x_new[i].abs());
+            (e, atol + rtol * if a > b { a } else { b })
+        };
+        let mut sum = 0.0;
+        let mut i = 0;
+        while i + 1 < self.n_err {
+            let ((e0, s0), (e1, s1)) = (scaled(i), scaled(i + 1));
+            let q = [e0 / s0, e1 / s1];
+            sum += q[0] * q[0];
+            sum += q[1] * q[1];
+            i += 2;
+        }
+        if i < self.n_err {
+            let (e, sk) = scaled(i);
             sum += (e / sk) * (e / sk);
         }
         (sum / self.n_norm).sqrt()

@@ -193,8 +193,10 @@ impl ForcingTable {
         }
         let r = (theta - turns * TAU_HI) - turns * TAU_LO;
         let x = r * self.per_radian;
-        // A saturating cast: a reduced phase a rounding below 0 takes the first piece.
-        let i = (x as usize).min(self.last);
+        // A saturating cast to a signed integer (one conversion instruction and a range check;
+        // the unsigned cast adds a second path for values ≥ 2⁶³): a reduced phase a rounding
+        // below 0 takes the first piece.
+        let i = (x as i64).clamp(0, self.last as i64) as usize;
         let s = 2.0 * (x - i as f64) - 1.0;
         let c = &self.coef[i];
         let s1 = splat(s);

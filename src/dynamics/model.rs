@@ -315,7 +315,7 @@ macro_rules! forced_system {
                 self.excitation(t).to_array()
             }
 
-            #[inline]
+            #[inline(always)]
             fn rhs_forced(&self, _t: f64, f: &Forcing, x: &[f64; $n], dx: &mut [f64; $n]) {
                 self.rhs_blocks(&Excitation::from_array(f), x, dx);
             }
