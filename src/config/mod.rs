@@ -19,7 +19,7 @@ pub use basins::{BasinsConfig, MAX_INITIAL_CONDITIONS, STATE_COMPONENTS};
 pub use chain::{ChainConfig, ChainSpeed, ContactModel, Variant};
 pub use dynamics::{
     CoefficientSource, DynamicsConfig, DynamicsModel, ExplicitHarmonics, Harmonics, InitialConfig,
-    IntegratorConfig, RecordConfig, MAX_RECORDED, MAX_TRANSIENT,
+    IntegratorConfig, IntegratorMethod, RecordConfig, MAX_RECORDED, MAX_TRANSIENT,
 };
 pub use flash::FlashConfig;
 pub use gear::{Curvature, GearConfig, OperatingConfig, SolidsConfig, StiffnessConfig};
