@@ -6,7 +6,7 @@ use crate::config::BasinsConfig;
 use crate::continuation::orbit_at;
 use crate::dynamics::poincare::section_tau;
 use crate::dynamics::{
-    Dp5, IntegrationError, Model, Orbit, OrbitClass, OrbitSettings, OrbitStatus,
+    IntegrationError, Integrator, Model, Orbit, OrbitClass, OrbitSettings, OrbitStatus,
 };
 use std::sync::RwLock;
 
@@ -155,7 +155,7 @@ impl<'a> Mapper<'a> {
         }
         let sys = self.model.at(self.omega);
         let tol = self.settings.tol;
-        let mut dp: Dp5<10> = Dp5::new(&sys, 0.0, x0, tol, 10);
+        let mut dp: Integrator<10> = Integrator::new(self.settings.method, &sys, 0.0, x0, tol, 10);
         dp.set_events(self.settings.events);
         dp.set_norm_count(self.model.active().len());
         let mut run = Run::default();
