@@ -1,6 +1,7 @@
 //! A sweep on a real SLURM: submitted as an array of at least 4 tasks plus a reducer, one
 //! running task cancelled, the missing unit resubmitted, and the merged results.h5 compared
-//! dataset for dataset with the workstation sweep of the same file.
+//! dataset for dataset with the workstation sweep of the same file — an ordinary sweep and a
+//! basin sweep (`[basins]`: units of Ω segments × blocks of initial conditions).
 //!
 //! Needs `sbatch` (CI starts a one-node cluster with scripts/slurm/local-cluster.sh up and
 //! sets GEARSWEEP_EXPECT_SLURM=1, so a missing SLURM fails there). Elsewhere, without SLURM,
@@ -20,6 +21,23 @@ omega_step = 0.1
 mode = "continuation"
 direction = "up"
 segment_len = 4
+"#;
+
+/// Six units (two Ω segments × three blocks of 12 initial conditions), each run to its end
+/// (`early_stop = false`) so that a unit lasts about a second.
+const CLUSTER_BASINS: &str = r#"
+name = "cluster-basins"
+[dynamics]
+f_m = 0.05
+[sweep]
+omega_min = 0.60
+omega_max = 0.63
+omega_step = 0.01
+segment_len = 2
+[basins]
+points = [6, 6]
+block = 12
+early_stop = false
 "#;
 
 fn have(cmd: &str) -> bool {
@@ -70,6 +88,15 @@ fn job_ids(stdout: &[u8]) -> (String, String) {
 
 #[test]
 fn a_sweep_survives_a_cancelled_task_on_a_real_slurm() {
+    if slurm_answers() {
+        survives_a_cancelled_task(CLUSTER_SWEEP, "bifurcation.png");
+        survives_a_cancelled_task(CLUSTER_BASINS, "basins.png");
+    }
+}
+
+/// Whether a SLURM answers here; without one, CI (GEARSWEEP_EXPECT_SLURM) fails, elsewhere the
+/// test says it was skipped.
+fn slurm_answers() -> bool {
     let up = have("sbatch")
         && Command::new("sinfo")
             .arg("-h")
@@ -82,10 +109,15 @@ fn a_sweep_survives_a_cancelled_task_on_a_real_slurm() {
             "GEARSWEEP_EXPECT_SLURM is set but no SLURM answers (sbatch missing or sinfo fails)"
         );
         eprintln!("SKIPPED: no SLURM answers here (sbatch not found or sinfo fails); run scripts/slurm/local-cluster.sh up to test against one");
-        return;
     }
+    up
+}
+
+/// Submit `sweep`, cancel a running task, resubmit what is missing, and compare with the
+/// workstation run; the reducer draws `figure`.
+fn survives_a_cancelled_task(sweep: &str, figure: &str) {
     let tmp = tempfile::tempdir().unwrap();
-    let file = write_file(tmp.path(), "cluster.toml", CLUSTER_SWEEP);
+    let file = write_file(tmp.path(), "cluster.toml", sweep);
     let local = tmp.path().join("workstation");
     run_ok(&[
         "sweep",
@@ -151,5 +183,5 @@ fn a_sweep_survives_a_cancelled_task_on_a_real_slurm() {
         "{st}"
     );
     assert_same_datasets(&results_of(&local), &results_of(&out));
-    assert!(out.join("bifurcation.png").exists());
+    assert!(out.join(figure).exists(), "the reducer drew no {figure}");
 }
