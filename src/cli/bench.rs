@@ -144,15 +144,18 @@ fn seed(extra: &str) -> anyhow::Result<(Model, crate::config::DynamicsConfig, [f
     gear_seed(extra).map_err(|e| anyhow!(e))
 }
 
-/// Seconds per call of `f`, repeated until at least `min_s` have passed.
+/// Seconds of the fastest call of `f`, repeated until at least `min_s` have passed.
 fn time_per_call<F: FnMut()>(min_s: f64, mut f: F) -> f64 {
+    // the fastest of the calls made within min_s: another process taking the core slows some
+    // calls, never speeds one up, so the minimum is what the code costs on a shared machine
     let start = Instant::now();
-    let mut n = 0u32;
-    while n == 0 || start.elapsed().as_secs_f64() < min_s {
+    let mut fastest = f64::INFINITY;
+    while fastest.is_infinite() || start.elapsed().as_secs_f64() < min_s {
+        let t = Instant::now();
         f();
-        n += 1;
+        fastest = fastest.min(t.elapsed().as_secs_f64());
     }
-    start.elapsed().as_secs_f64() / n as f64
+    fastest
 }
 
 /// Poincaré-point accuracies at which the cost per period is compared.
