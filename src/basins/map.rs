@@ -85,11 +85,12 @@ impl BasinMap {
 
     /// Fraction and standard error of `count` of the initial conditions.
     pub fn fraction(&self, count: u64) -> (f64, f64) {
-        fraction(count, self.count)
+        fraction_of(count, self.count)
     }
 }
 
-fn fraction(count: u64, n: u64) -> (f64, f64) {
+/// Fraction and standard error of `count` of `n` initial conditions, √(f(1 − f)/n).
+pub fn fraction_of(count: u64, n: u64) -> (f64, f64) {
     let n = n.max(1) as f64;
     let f = count as f64 / n;
     (f, (f * (1.0 - f) / n).sqrt())
@@ -224,11 +225,6 @@ pub fn canonical_order(keys: &[OrderKey]) -> Vec<usize> {
     order
 }
 
-/// Fraction and standard error of `count` of `n` initial conditions.
-pub fn fraction_of(count: u64, n: u64) -> (f64, f64) {
-    fraction(count, n)
-}
-
 fn summary(id: u32, f: &Found, count: u64, n: u64) -> Attractor {
     let o = &f.orbit;
     let keep = if o.class == OrbitClass::Periodic {
@@ -237,7 +233,7 @@ fn summary(id: u32, f: &Found, count: u64, n: u64) -> Attractor {
         MAX_REPRESENTATIVE_POINTS
     };
     let from = o.poincare.len().saturating_sub(keep);
-    let (fraction, fraction_error) = fraction(count, n);
+    let (fraction, fraction_error) = fraction_of(count, n);
     Attractor {
         id,
         class: o.class,

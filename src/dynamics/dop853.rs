@@ -3,7 +3,7 @@
 //! higher-order alternative to [`super::dp5::Dp5`] for the integration MODEL.md §9 asks for
 //! (`dynamics.integrator.method = "dop853"`). Poincaré points come from the dense output at
 //! τ_k = τ0 + 2πk/Ω exactly as with DP5, and the kinks p̄ = ±1 are located as events by the
-//! same rule (a step ends [`EVENT_DEPTH`] past the crossing, never straddling it).
+//! same rule (a step ends [`super::events::EVENT_DEPTH`] past the crossing, never straddling it).
 //!
 //! A step is 12 stages, 11 new evaluations plus the end-point derivative of an accepted step
 //! (FSAL); the error estimate is DOP853's blend of its 5th- and 3rd-order embedded solutions.
@@ -20,6 +20,7 @@
 #![allow(clippy::needless_range_loop, clippy::excessive_precision)]
 
 use super::dp5::{IntegrationError, StepCounts, Tolerances};
+use super::events::{crosses, look_ahead, past_crossing, MAX_EVENT_REFINEMENTS};
 use super::system::{Forcing, System};
 
 const C2: f64 = 0.526001519587677318785587544488e-1;
@@ -187,13 +188,6 @@ const EXPO1: f64 = 1.0 / 8.0;
 const SAFE: f64 = 0.9;
 const FAC1: f64 = 0.333;
 const FAC2: f64 = 6.0;
-/// Retries of a step towards a located kink before it is taken as it is (as DP5).
-const MAX_EVENT_REFINEMENTS: u32 = 4;
-/// A step heading for a kink ends at most this many times the switching function's secant
-/// time to zero ahead (as DP5).
-const EVENT_LOOKAHEAD: f64 = 2.0;
-/// How far past zero the switching function is when an event step ends (as DP5).
-pub const EVENT_DEPTH: f64 = 1e-10;
 
 /// y = x + h Σ a_j k_j over `terms` (stage index, coefficient).
 #[inline(always)]
@@ -465,17 +459,11 @@ impl<const N: usize> Dop853<N> {
 
     /// Cap the next step when the switching function heads for zero (as DP5's look-ahead).
     fn look_ahead(&mut self, h: f64, g_start: f64, g_end: f64) {
-        let rate = (g_end - g_start) / h;
-        if g_end.abs() > EVENT_DEPTH && g_end * rate < 0.0 && rate.is_finite() {
-            let t_zero = -g_end / rate;
-            self.h = self
-                .h
-                .min((EVENT_LOOKAHEAD * t_zero).max(4.0 * self.tol.h_min));
-        }
+        self.h = look_ahead(self.h, h, g_start, g_end, 4.0 * self.tol.h_min);
     }
 
     /// If the trial step of size h (stages in `self.k`, end `x_new`) crosses a sign change of
-    /// the switching function, the step size that ends [`EVENT_DEPTH`] past it, by Illinois
+    /// the switching function, the step size that ends [`super::events::EVENT_DEPTH`] past it, by Illinois
     /// regula falsi on the trial's 7th-order interpolant (four more evaluations, on a crossing
     /// step only). The rule is DP5's ([`super::dp5::Dp5`]'s `event_step`).
     fn event_step<S: System<N>>(
@@ -486,7 +474,7 @@ impl<const N: usize> Dop853<N> {
         g0: f64,
         g1: f64,
     ) -> Option<f64> {
-        if g0 * g1 >= 0.0 || !(g0 * g1).is_finite() || g1.abs() <= EVENT_DEPTH {
+        if !crosses(g0, g1) {
             return None;
         }
         // The trial's own end derivative and dense coefficients (into scratch copies, so
@@ -495,33 +483,12 @@ impl<const N: usize> Dop853<N> {
         sys.rhs(self.t + h, x_new, &mut k[FNEW]);
         let mut cont = [[0.0; N]; 8];
         dense_coefficients(sys, self.t, &self.x, x_new, h, &mut k, &mut cont);
-        let level = EVENT_DEPTH.copysign(g1);
         let mut y = [0.0; N];
-        let mut g = |s: f64| {
+        let g = |s: f64| {
             interpolate(&cont, s, &mut y, N);
-            sys.switching(self.t + s * h, &y) - level
+            sys.switching(self.t + s * h, &y)
         };
-        let (mut a, mut b, mut ga, mut gb) = (0.0, 1.0, g0 - level, g1 - level);
-        let mut same_side = false;
-        for _ in 0..60 {
-            let c = (a * gb - b * ga) / (gb - ga);
-            let gc = g(c);
-            if gc * gb < 0.0 {
-                (a, ga) = (b, gb);
-                same_side = false;
-            } else {
-                if same_side {
-                    ga *= 0.5;
-                }
-                same_side = true;
-            }
-            (b, gb) = (c, gc);
-            if (b - a).abs() < 1e-12 || gc == 0.0 {
-                break;
-            }
-        }
-        let s = if gb * (g1 - level) >= 0.0 { b } else { a };
-        Some((s * h).max(4.0 * self.tol.h_min).min(h))
+        past_crossing(g, g0, g1).map(|s| (s * h).max(4.0 * self.tol.h_min).min(h))
     }
 
     fn accept<S: System<N>>(
@@ -829,62 +796,5 @@ fn interpolate<const N: usize>(cont: &[[f64; N]; 8], s: f64, out: &mut [f64; N],
     for i in 0..m.min(N) {
         let conpar = cont[4][i] + s * (cont[5][i] + s1 * (cont[6][i] + s * cont[7][i]));
         out[i] = cont[0][i] + s * (cont[1][i] + s1 * (cont[2][i] + s * (cont[3][i] + s1 * conpar)));
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::dynamics::reference::vdpol;
-    use std::cell::Cell;
-
-    /// Counts right-hand-side evaluations.
-    struct Counted<S>(S, Cell<u64>);
-    impl<S: System<2>> System<2> for Counted<S> {
-        fn rhs(&self, t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
-            self.1.set(self.1.get() + 1);
-            self.0.rhs(t, y, dy);
-        }
-    }
-
-    /// Hairer's published counts on Van der Pol (ε = 1e-3, rtol = atol = 1e-9, driven as
-    /// `dr_dop853.f` drives `dop853.f`): attempted, accepted and rejected steps and the
-    /// evaluations, exactly; the end point to the driver's printed digits.
-    #[test]
-    fn reproduces_hairer_dop853_counts_on_van_der_pol() {
-        let r = vdpol();
-        let sys = Counted(r.system, Cell::new(0));
-        let tol = Tolerances {
-            rtol: r.tol,
-            atol: r.tol,
-            h_min: 1e-14,
-            h_max: r.t_end,
-            max_steps: 1_000_000,
-        };
-        let mut dp = Dop853::new(&sys, 0.0, &r.y0, tol, 2);
-        let mut rejected_before_first = None;
-        while dp.t() < r.t_end {
-            if dp.t() + 1.01 * dp.next_step() > r.t_end {
-                dp.set_step(r.t_end - dp.t());
-            }
-            dp.step(&sys).unwrap();
-            rejected_before_first.get_or_insert(dp.rejected());
-        }
-        let c = dp.counts();
-        let early = rejected_before_first.unwrap();
-        assert_eq!(
-            (c.total(), c.accepted, c.rejected - early, sys.1.get()),
-            (r.steps, r.accepted, r.rejected, r.evaluations),
-            "(steps, accepted, rejected, evaluations)"
-        );
-        assert_eq!(dp.t(), r.t_end);
-        for (got, want) in dp.x().iter().zip(r.y_end) {
-            assert!(
-                (got - want).abs() < 2e-9 * want.abs(),
-                "y(t_end) {:?} vs {:?}",
-                dp.x(),
-                r.y_end
-            );
-        }
     }
 }

@@ -10,6 +10,7 @@
 // Index loops mirror the published algorithms term by term.
 #![allow(clippy::needless_range_loop)]
 
+use super::events::{look_ahead, past_crossing, MAX_EVENT_REFINEMENTS};
 use super::system::{Forcing, System};
 
 /// Integrator tolerances and limits.
@@ -131,15 +132,6 @@ const EXPO1: f64 = 0.2 - BETA * 0.75;
 const SAFE: f64 = 0.9;
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 10.0;
-/// Retries of a step towards a located kink before it is taken as it is.
-const MAX_EVENT_REFINEMENTS: u32 = 4;
-/// A step heading for a kink ends at most this many times the switching function's secant
-/// time to zero ahead (see [`Dp5::look_ahead`]): 2 lands a parabolic graze's step inside its
-/// dip whatever its depth.
-const EVENT_LOOKAHEAD: f64 = 2.0;
-/// How far past zero the switching function is when an event step ends (p̄² − 1 = 1e-10
-/// is p̄ − 1 = 5e-11 half backlashes).
-const EVENT_DEPTH: f64 = 1e-10;
 
 /// The integrator: current point, the stages of the last accepted step (for dense output),
 /// the PI controller memory and step counts.
@@ -372,24 +364,18 @@ impl<const N: usize> Dp5<N> {
 
     /// After an accepted step of size h along which the switching function went from
     /// `g_start` to `g_end`: when it is heading for zero, cap the next step at
-    /// [`EVENT_LOOKAHEAD`] times the time its secant needs to reach zero. The end-of-step sign
+    /// [`super::events::EVENT_LOOKAHEAD`] times the time its secant needs to reach zero. The end-of-step sign
     /// test alone misses a graze, or a full traverse of the backlash, that begins and ends
     /// inside one step; with the cap, a step that approaches a kink ends beyond the secant's
     /// zero, inside the dip of a parabolic graze (so the crossing is located), without
     /// creeping towards a crossing that is really there.
     fn look_ahead(&mut self, h: f64, g_start: f64, g_end: f64) {
-        let rate = (g_end - g_start) / h;
-        if g_end.abs() > EVENT_DEPTH && g_end * rate < 0.0 && rate.is_finite() {
-            let t_zero = -g_end / rate;
-            self.h = self
-                .h
-                .min((EVENT_LOOKAHEAD * t_zero).max(4.0 * self.tol.h_min));
-        }
+        self.h = look_ahead(self.h, h, g_start, g_end, 4.0 * self.tol.h_min);
     }
 
     /// If the trial step of size h (stages in `self.k`, end `x_new`) crosses a sign change
     /// of the switching function g, the step size that ends just past it: where g has gone
-    /// [`EVENT_DEPTH`] beyond zero, found by Illinois regula falsi on the trial's
+    /// [`super::events::EVENT_DEPTH`] beyond zero, found by Illinois regula falsi on the trial's
     /// interpolant. Ending a little past the kink makes the step land beyond it although
     /// the retried solution differs from the trial's interpolant (a kink in the last
     /// instant of a step costs nothing, whereas one at the start of the next step makes
@@ -405,37 +391,13 @@ impl<const N: usize> Dp5<N> {
         g0: f64,
         g1: f64,
     ) -> Option<f64> {
-        if g0 * g1 >= 0.0 || !(g0 * g1).is_finite() || g1.abs() <= EVENT_DEPTH {
-            return None;
-        }
-        let level = EVENT_DEPTH.copysign(g1);
         let mut y = [0.0; N];
-        let mut g = |s: f64| {
+        let g = |s: f64| {
             interpolate(&self.x, x_new, &self.k, h, s, &mut y, N);
-            sys.switching(self.t + s * h, &y) - level
+            sys.switching(self.t + s * h, &y)
         };
-        let (mut a, mut b, mut ga, mut gb) = (0.0, 1.0, g0 - level, g1 - level);
-        let mut same_side = false;
-        for _ in 0..60 {
-            let c = (a * gb - b * ga) / (gb - ga);
-            let gc = g(c);
-            if gc * gb < 0.0 {
-                (a, ga) = (b, gb);
-                same_side = false;
-            } else {
-                if same_side {
-                    ga *= 0.5;
-                }
-                same_side = true;
-            }
-            (b, gb) = (c, gc);
-            if (b - a).abs() < 1e-12 || gc == 0.0 {
-                break;
-            }
-        }
-        // The end of the bracket on g1's side, no shorter than a few h_min.
-        let s = if gb * (g1 - level) >= 0.0 { b } else { a };
-        Some((s * h).max(4.0 * self.tol.h_min).min(h))
+        // no shorter than a few h_min
+        past_crossing(g, g0, g1).map(|s| (s * h).max(4.0 * self.tol.h_min).min(h))
     }
 
     fn accept(&mut self, h: f64, err: f64, x_new: [f64; N]) -> Result<(), IntegrationError> {

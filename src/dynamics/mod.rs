@@ -11,6 +11,7 @@
 pub mod classify;
 pub mod dop853;
 pub mod dp5;
+pub mod events;
 pub mod floquet;
 pub mod forcing;
 pub mod harness;

@@ -223,14 +223,15 @@ fn attractor_of(cols: &[Column], at: usize, id: u32) -> Result<Attractor, String
         verification: Verification::from_code(ver[at])
             .unwrap_or(Verification::Unchecked)
             .label(),
-        poincare: (0..points[at] as usize)
+        // counts read from a file never index past their arrays' widths
+        poincare: (0..(points[at] as usize).min(p_w))
             .map(|j| pair(poincare, (at * p_w + j) * 2))
             .collect(),
         state: state[at * 10..][..10].try_into().expect("10 states"),
         count: count[at],
         fraction: f64::NAN,
         fraction_error: f64::NAN,
-        cells: (0..cells_n[at] as usize)
+        cells: (0..(cells_n[at] as usize).min(c_w))
             .map(|j| {
                 let o = (at * c_w + j) * 2;
                 [i64::from(cells[o]), i64::from(cells[o + 1])]

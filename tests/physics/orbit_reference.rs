@@ -154,6 +154,56 @@ fn mathieu_characteristic_values_at_q1() {
     }
 }
 
+/// Counts right-hand-side evaluations.
+struct Counted<S>(S, std::cell::Cell<u64>);
+
+impl<const N: usize, S: gearsweep::dynamics::System<N>> gearsweep::dynamics::System<N>
+    for Counted<S>
+{
+    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        self.1.set(self.1.get() + 1);
+        self.0.rhs(t, y, dy);
+    }
+}
+
+/// What Hairer's drivers (`dr_dopri5.f`, `dr_dop853.f`) print: steps attempted, accepted,
+/// rejected (those before the first accepted step not counted, as his codes count them),
+/// right-hand-side evaluations, and the end state.
+fn hairer_drive<const N: usize, S: gearsweep::dynamics::System<N>>(
+    method: gearsweep::dynamics::Method,
+    system: S,
+    y0: &[f64; N],
+    rtol: f64,
+    t_end: f64,
+    max_steps: u64,
+) -> ((u64, u64, u64, u64), f64, [f64; N]) {
+    let sys = Counted(system, std::cell::Cell::new(0));
+    let tol = Tolerances {
+        rtol,
+        atol: rtol,
+        h_min: 1e-14,
+        h_max: t_end,
+        max_steps,
+    };
+    // the automatic starting step, the last step shortened to land on t_end
+    let mut dp = gearsweep::dynamics::Integrator::new(method, &sys, 0.0, y0, tol, N);
+    let mut rejected_before_first = None;
+    while dp.t() < t_end {
+        if dp.t() + 1.01 * dp.next_step() > t_end {
+            dp.set_step(t_end - dp.t());
+        }
+        dp.step(&sys).unwrap();
+        rejected_before_first.get_or_insert(dp.rejected());
+    }
+    let c = dp.counts();
+    let early = rejected_before_first.unwrap();
+    (
+        (c.total(), c.accepted, c.rejected - early, sys.1.get()),
+        dp.t(),
+        *dp.x(),
+    )
+}
+
 /// The integrator is Hairer's DOPRI5 step for step: on the Arenstorf orbit at
 /// rtol = atol = 1e-7, driven as `dr_dopri5.f` drives `dopri5.f` (automatic starting step,
 /// the last step shortened to land on t_end, h_max = t_end), the attempted, accepted and
@@ -162,46 +212,45 @@ fn mathieu_characteristic_values_at_q1() {
 #[test]
 fn dp5_reproduces_hairer_dopri5_counts_on_arenstorf() {
     use gearsweep::dynamics::reference::arenstorf;
-    use gearsweep::dynamics::{Dp5, System};
-    use std::cell::Cell;
-    struct Counted<S>(S, Cell<u64>);
-    impl<S: System<4>> System<4> for Counted<S> {
-        fn rhs(&self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
-            self.1.set(self.1.get() + 1);
-            self.0.rhs(t, y, dy);
-        }
-    }
+    use gearsweep::dynamics::Method;
     let r = arenstorf();
-    let sys = Counted(r.system, Cell::new(0));
-    let tol = Tolerances {
-        rtol: r.tol,
-        atol: r.tol,
-        h_min: 1e-14,
-        h_max: r.t_end,
-        max_steps: 100_000,
-    };
-    let mut dp = Dp5::new(&sys, 0.0, &r.y0, tol, 4);
-    let mut rejected_before_first = None;
-    while dp.t() < r.t_end {
-        if dp.t() + 1.01 * dp.next_step() > r.t_end {
-            dp.set_step(r.t_end - dp.t());
-        }
-        dp.step(&sys).unwrap();
-        rejected_before_first.get_or_insert(dp.rejected());
-    }
-    let c = dp.counts();
-    let early = rejected_before_first.unwrap();
+    let (counts, t, x) = hairer_drive(Method::Dp5, r.system, &r.y0, r.tol, r.t_end, 100_000);
     assert_eq!(
-        (c.total(), c.accepted, c.rejected - early, sys.1.get()),
+        counts,
         (r.steps, r.accepted, r.rejected, r.evaluations),
         "(steps, accepted, rejected, evaluations)"
     );
-    assert_eq!(dp.t(), r.t_end);
-    for (got, want) in dp.x()[..2].iter().zip(r.y_end) {
+    assert_eq!(t, r.t_end);
+    for (got, want) in x[..2].iter().zip(r.y_end) {
         assert!(
             (got - want).abs() < 1e-9,
             "y(t_end) {:?} vs {:?}",
-            dp.x(),
+            x,
+            r.y_end
+        );
+    }
+}
+
+/// Hairer's published counts on Van der Pol (ε = 1e-3, rtol = atol = 1e-9, driven as
+/// `dr_dop853.f` drives `dop853.f`): attempted, accepted and rejected steps and the
+/// evaluations, exactly; the end point to the driver's printed digits.
+#[test]
+fn dop853_reproduces_hairer_dop853_counts_on_van_der_pol() {
+    use gearsweep::dynamics::reference::vdpol;
+    use gearsweep::dynamics::Method;
+    let r = vdpol();
+    let (counts, t, x) = hairer_drive(Method::Dop853, r.system, &r.y0, r.tol, r.t_end, 1_000_000);
+    assert_eq!(
+        counts,
+        (r.steps, r.accepted, r.rejected, r.evaluations),
+        "(steps, accepted, rejected, evaluations)"
+    );
+    assert_eq!(t, r.t_end);
+    for (got, want) in x.iter().zip(r.y_end) {
+        assert!(
+            (got - want).abs() < 2e-9 * want.abs(),
+            "y(t_end) {:?} vs {:?}",
+            x,
             r.y_end
         );
     }
