@@ -59,9 +59,9 @@ pub enum DynamicsModel {
 #[serde(rename_all = "lowercase")]
 pub enum IntegratorMethod {
     /// Dormand–Prince 5(4) with its 4th-order dense output (Hairer's DOPRI5).
-    #[default]
     Dp5,
     /// Dormand–Prince 8(5,3) with its 7th-order dense output (Hairer's DOP853).
+    #[default]
     Dop853,
 }
 
@@ -185,9 +185,10 @@ impl DynamicsConfig {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct IntegratorConfig {
-    /// The pair (default `dp5`, Dormand–Prince 5(4); `dop853`, Dormand–Prince 8(5,3)): both
-    /// with dense output and the same kink events. Measured on the seed gear model by
-    /// `gearsweep bench --section dynamics` (docs/dynamics.md, "Speed").
+    /// The pair (default `dop853`, Dormand–Prince 8(5,3); `dp5`, Dormand–Prince 5(4)): both
+    /// with dense output, the same kink events and every stage of a step on its start's
+    /// piece. Measured on the seed gear model by `gearsweep bench --section dynamics` and
+    /// `--section events` (docs/dynamics.md, "Speed").
     pub method: IntegratorMethod,
     /// Relative tolerance of the local error (default 1e-9: the Poincaré points then agree
     /// with a 1e-13 reference to about 1e-8, see docs/dynamics.md).
@@ -213,7 +214,7 @@ pub struct IntegratorConfig {
 impl Default for IntegratorConfig {
     fn default() -> Self {
         IntegratorConfig {
-            method: IntegratorMethod::Dp5,
+            method: IntegratorMethod::Dop853,
             rtol: 1e-9,
             atol: 1e-10,
             h_min: 1e-10,

@@ -1,9 +1,13 @@
 //! Adaptive Dormand–Prince 8(5,3) with Hairer's step-size control and 7th-order dense output
 //! (Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed., §II.5 and §II.10, code DOP853): the
-//! higher-order alternative to [`super::dp5::Dp5`] for the integration MODEL.md §9 asks for
-//! (`dynamics.integrator.method = "dop853"`). Poincaré points come from the dense output at
-//! τ_k = τ0 + 2πk/Ω exactly as with DP5, and the kinks p̄ = ±1 are located as events by the
+//! default integrator (`dynamics.integrator.method = "dop853"`; [`super::dp5::Dp5`] is the
+//! other) for the integration MODEL.md §9 asks for. Poincaré points come from the dense output
+//! at τ_k = τ0 + 2πk/Ω exactly as with DP5, and the kinks p̄ = ±1 are located as events by the
 //! same rule (a step ends [`super::events::EVENT_DEPTH`] past the crossing, never straddling it).
+//! With events on, all stages of a step, and its dense output's, are evaluated on the piece of
+//! the step's start ([`System::rhs_on`]): the stage states of an 8th-order step that ends just
+//! past a kink reach beyond it, and on the other side's formula they gave errors 100–1000
+//! times the tolerance (measured, docs/dynamics.md); on one piece the step is smooth.
 //!
 //! A step is 12 stages, 11 new evaluations plus the end-point derivative of an accepted step
 //! (FSAL); the error estimate is DOP853's blend of its 5th- and 3rd-order embedded solutions.
@@ -20,8 +24,8 @@
 #![allow(clippy::needless_range_loop, clippy::excessive_precision)]
 
 use super::dp5::{IntegrationError, StepCounts, Tolerances};
-use super::events::{crosses, look_ahead, past_crossing, MAX_EVENT_REFINEMENTS};
-use super::system::{Forcing, System};
+use super::events::{crosses, look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS};
+use super::system::{Forcing, Piece, System, ANY_PIECE};
 
 const C2: f64 = 0.526001519587677318785587544488e-1;
 const C3: f64 = 0.789002279381515978178381316732e-1;
@@ -240,6 +244,11 @@ pub struct Dop853<const N: usize> {
     forcing_end: Forcing,
     /// The switching function at the current point, when known (events only).
     g_now: Option<f64>,
+    /// The piece of the current point, whose formula the next step evaluates (events only;
+    /// None: not known yet, and `f` possibly of another piece).
+    piece: Option<Piece>,
+    /// The piece the last accepted step was evaluated on (its dense output's extra stages).
+    last_piece: Piece,
 }
 
 impl<const N: usize> Dop853<N> {
@@ -273,6 +282,8 @@ impl<const N: usize> Dop853<N> {
             events: false,
             forcing_end: [0.0; 4],
             g_now: None,
+            piece: None,
+            last_piece: ANY_PIECE,
         };
         me.h = me.initial_step(sys);
         me
@@ -282,6 +293,7 @@ impl<const N: usize> Dop853<N> {
     /// [`super::dp5::Dp5::set_events`]). Off by default.
     pub fn set_events(&mut self, on: bool) {
         self.events = on;
+        self.piece = None;
     }
 
     /// Divide the squared error sum by `count` instead of `n_err` (see
@@ -353,6 +365,20 @@ impl<const N: usize> Dop853<N> {
         self.dense_ready = false;
         self.h_last = 0.0;
         self.g_now = None;
+        self.piece = None;
+    }
+
+    /// The piece of the current point (events only), found, with `f` re-evaluated on it, when
+    /// not known.
+    fn current_piece<S: System<N>>(&mut self, sys: &S) -> Piece {
+        if let Some(piece) = self.piece {
+            return piece;
+        }
+        let forcing = sys.forcing(self.t);
+        let piece = sys.piece(self.t, &forcing, &self.x);
+        sys.rhs_on(self.t, &forcing, piece, &self.x, &mut self.f);
+        self.piece = Some(piece);
+        piece
     }
 
     /// Hairer's starting step for order 8 (HNW I, §II.4).
@@ -394,10 +420,11 @@ impl<const N: usize> Dop853<N> {
     pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
         let mut resume: Option<f64> = None;
         let mut refinements = 0;
-        let g_start = if self.events {
-            self.g_now.unwrap_or_else(|| sys.switching(self.t, &self.x))
+        let (g_start, piece) = if self.events {
+            let g = self.g_now.unwrap_or_else(|| sys.switching(self.t, &self.x));
+            (g, self.current_piece(sys))
         } else {
-            0.0
+            (0.0, ANY_PIECE)
         };
         loop {
             if self.accepted + self.rejected >= self.tol.max_steps {
@@ -410,11 +437,17 @@ impl<const N: usize> Dop853<N> {
             }
             let h = self.h;
             let mut x_new = [0.0; N];
-            let err = self.attempt(sys, h, &mut x_new);
-            let mut g_end = 0.0;
+            let err = self.attempt(sys, h, piece, &mut x_new);
+            let (mut g_end, mut end_piece) = (0.0, piece);
             if self.events {
                 g_end = sys.switching_forced(self.t + h, &self.forcing_end, &x_new);
-                let h_star = self.event_step(sys, h, &x_new, g_start, g_end);
+                end_piece = sys.piece(self.t + h, &self.forcing_end, &x_new);
+                if traversed(piece, end_piece, g_start, g_end) {
+                    self.rejected += 1;
+                    self.h = 0.5 * h;
+                    continue;
+                }
+                let h_star = self.event_step(sys, h, piece, &x_new, g_start, g_end);
                 if let Some(h_star) = h_star.filter(|_| refinements < MAX_EVENT_REFINEMENTS) {
                     // The trial is wasted: count it, and step to just past the crossing.
                     self.rejected += 1;
@@ -436,12 +469,13 @@ impl<const N: usize> Dop853<N> {
                     h_new = h_new.min(h);
                 }
                 self.reject = false;
-                self.accept(sys, h, x_new)?;
+                self.accept(sys, h, piece, end_piece, x_new)?;
                 self.h = h_new;
                 if let Some(h_old) = resume {
                     self.h = self.h.max(h_old).min(self.tol.h_max);
                 }
                 if self.events {
+                    self.piece = Some(end_piece);
                     self.g_now = Some(g_end);
                     self.look_ahead(h, g_start, g_end);
                 }
@@ -470,6 +504,7 @@ impl<const N: usize> Dop853<N> {
         &mut self,
         sys: &S,
         h: f64,
+        piece: Piece,
         x_new: &[f64; N],
         g0: f64,
         g1: f64,
@@ -480,9 +515,10 @@ impl<const N: usize> Dop853<N> {
         // The trial's own end derivative and dense coefficients (into scratch copies, so
         // that the last accepted step's dense output stays as it was).
         let mut k = self.k;
-        sys.rhs(self.t + h, x_new, &mut k[FNEW]);
+        sys.rhs_on(self.t + h, &self.forcing_end, piece, x_new, &mut k[FNEW]);
         let mut cont = [[0.0; N]; 8];
-        dense_coefficients(sys, self.t, &self.x, x_new, h, &mut k, &mut cont);
+        let step = (self.t, &self.x, x_new, h);
+        dense_coefficients(sys, step, piece, &mut k, &mut cont);
         let mut y = [0.0; N];
         let g = |s: f64| {
             interpolate(&cont, s, &mut y, N);
@@ -491,10 +527,14 @@ impl<const N: usize> Dop853<N> {
         past_crossing(g, g0, g1).map(|s| (s * h).max(4.0 * self.tol.h_min).min(h))
     }
 
+    /// Take the trial of size h evaluated on `piece`, ending on `end_piece` (the piece of the
+    /// next step's end derivative; both [`ANY_PIECE`] without events).
     fn accept<S: System<N>>(
         &mut self,
         sys: &S,
         h: f64,
+        piece: Piece,
+        end_piece: Piece,
         x_new: [f64; N],
     ) -> Result<(), IntegrationError> {
         if x_new.iter().any(|v| !v.is_finite()) {
@@ -506,8 +546,14 @@ impl<const N: usize> Dop853<N> {
         self.x_old = self.x;
         self.x = x_new;
         self.t += h;
-        sys.rhs_forced(self.t, &self.forcing_end, &self.x, &mut self.k[FNEW]);
+        self.last_piece = piece;
+        // the step's own end derivative (its dense output), and the next step's first stage
+        // on the piece that step is on
+        sys.rhs_on(self.t, &self.forcing_end, piece, &self.x, &mut self.k[FNEW]);
         self.f = self.k[FNEW];
+        if end_piece != piece {
+            sys.rhs_on(self.t, &self.forcing_end, end_piece, &self.x, &mut self.f);
+        }
         self.dense_ready = false;
         Ok(())
     }
@@ -515,7 +561,13 @@ impl<const N: usize> Dop853<N> {
     /// One trial step of size h from the current point: stages 1–12 into `self.k`, the
     /// 8th-order solution into `x_new`; returns DOP853's scaled error norm (≤ 1 accepts).
     /// The forcing of the eleven stage times is made first.
-    fn attempt<S: System<N>>(&mut self, sys: &S, h: f64, x_new: &mut [f64; N]) -> f64 {
+    fn attempt<S: System<N>>(
+        &mut self,
+        sys: &S,
+        h: f64,
+        piece: Piece,
+        x_new: &mut [f64; N],
+    ) -> f64 {
         let (t, x) = (self.t, self.x);
         let fc = [
             sys.forcing(t + C2 * h),
@@ -535,17 +587,17 @@ impl<const N: usize> Dop853<N> {
         let k = &mut self.k;
         k[0] = self.f;
         combine(&x, h, k, [(0, A21)], &mut y);
-        sys.rhs_forced(t + C2 * h, &fc[0], &y, &mut k[1]);
+        sys.rhs_on(t + C2 * h, &fc[0], piece, &y, &mut k[1]);
         combine(&x, h, k, [(0, A31), (1, A32)], &mut y);
-        sys.rhs_forced(t + C3 * h, &fc[1], &y, &mut k[2]);
+        sys.rhs_on(t + C3 * h, &fc[1], piece, &y, &mut k[2]);
         combine(&x, h, k, [(0, A41), (2, A43)], &mut y);
-        sys.rhs_forced(t + C4 * h, &fc[2], &y, &mut k[3]);
+        sys.rhs_on(t + C4 * h, &fc[2], piece, &y, &mut k[3]);
         combine(&x, h, k, [(0, A51), (2, A53), (3, A54)], &mut y);
-        sys.rhs_forced(t + C5 * h, &fc[3], &y, &mut k[4]);
+        sys.rhs_on(t + C5 * h, &fc[3], piece, &y, &mut k[4]);
         combine(&x, h, k, [(0, A61), (3, A64), (4, A65)], &mut y);
-        sys.rhs_forced(t + C6 * h, &fc[4], &y, &mut k[5]);
+        sys.rhs_on(t + C6 * h, &fc[4], piece, &y, &mut k[5]);
         combine(&x, h, k, [(0, A71), (3, A74), (4, A75), (5, A76)], &mut y);
-        sys.rhs_forced(t + C7 * h, &fc[5], &y, &mut k[6]);
+        sys.rhs_on(t + C7 * h, &fc[5], piece, &y, &mut k[6]);
         combine(
             &x,
             h,
@@ -553,7 +605,7 @@ impl<const N: usize> Dop853<N> {
             [(0, A81), (3, A84), (4, A85), (5, A86), (6, A87)],
             &mut y,
         );
-        sys.rhs_forced(t + C8 * h, &fc[6], &y, &mut k[7]);
+        sys.rhs_on(t + C8 * h, &fc[6], piece, &y, &mut k[7]);
         combine(
             &x,
             h,
@@ -561,7 +613,7 @@ impl<const N: usize> Dop853<N> {
             [(0, A91), (3, A94), (4, A95), (5, A96), (6, A97), (7, A98)],
             &mut y,
         );
-        sys.rhs_forced(t + C9 * h, &fc[7], &y, &mut k[8]);
+        sys.rhs_on(t + C9 * h, &fc[7], piece, &y, &mut k[8]);
         combine(
             &x,
             h,
@@ -577,7 +629,7 @@ impl<const N: usize> Dop853<N> {
             ],
             &mut y,
         );
-        sys.rhs_forced(t + C10 * h, &fc[8], &y, &mut k[9]);
+        sys.rhs_on(t + C10 * h, &fc[8], piece, &y, &mut k[9]);
         combine(
             &x,
             h,
@@ -594,7 +646,7 @@ impl<const N: usize> Dop853<N> {
             ],
             &mut y,
         );
-        sys.rhs_forced(t + C11 * h, &fc[9], &y, &mut k[10]);
+        sys.rhs_on(t + C11 * h, &fc[9], piece, &y, &mut k[10]);
         combine(
             &x,
             h,
@@ -612,7 +664,7 @@ impl<const N: usize> Dop853<N> {
             ],
             &mut y,
         );
-        sys.rhs_forced(t + h, &fc[10], &y, &mut k[11]);
+        sys.rhs_on(t + h, &fc[10], piece, &y, &mut k[11]);
         // The 8th-order slope Σ b_i k_i, kept for the 3rd-order error estimate.
         let mut slope = [0.0; N];
         for i in 0..N {
@@ -653,8 +705,9 @@ impl<const N: usize> Dop853<N> {
         if self.dense_ready || self.h_last == 0.0 {
             return;
         }
-        let (t0, x0, x1, h) = (self.t_old, self.x_old, self.x, self.h_last);
-        dense_coefficients(sys, t0, &x0, &x1, h, &mut self.k, &mut self.cont);
+        let (x0, x1) = (self.x_old, self.x);
+        let step = (self.t_old, &x0, &x1, self.h_last);
+        dense_coefficients(sys, step, self.last_piece, &mut self.k, &mut self.cont);
         self.dense_ready = true;
     }
 
@@ -696,10 +749,8 @@ impl<const N: usize> Dop853<N> {
 /// end derivative are in `k` (slots 0..13): the three extra stages go into slots 13..16.
 fn dense_coefficients<S: System<N>, const N: usize>(
     sys: &S,
-    t0: f64,
-    x0: &[f64; N],
-    x1: &[f64; N],
-    h: f64,
+    (t0, x0, x1, h): (f64, &[f64; N], &[f64; N], f64),
+    piece: Piece,
     k: &mut [[f64; N]; 16],
     cont: &mut [[f64; N]; 8],
 ) {
@@ -720,7 +771,8 @@ fn dense_coefficients<S: System<N>, const N: usize>(
         ],
         &mut y,
     );
-    sys.rhs(t0 + C14 * h, &y, &mut k[13]);
+    let t = t0 + C14 * h;
+    sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut k[13]);
     combine(
         x0,
         h,
@@ -737,7 +789,8 @@ fn dense_coefficients<S: System<N>, const N: usize>(
         ],
         &mut y,
     );
-    sys.rhs(t0 + C15 * h, &y, &mut k[14]);
+    let t = t0 + C15 * h;
+    sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut k[14]);
     combine(
         x0,
         h,
@@ -754,7 +807,8 @@ fn dense_coefficients<S: System<N>, const N: usize>(
         ],
         &mut y,
     );
-    sys.rhs(t0 + C16 * h, &y, &mut k[15]);
+    let t = t0 + C16 * h;
+    sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut k[15]);
     // Rows of d: the coefficients of stages 1, 6..=12, the end derivative and stages 14..=16.
     const D: [[f64; 12]; 4] = [
         [

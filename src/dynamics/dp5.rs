@@ -10,8 +10,8 @@
 // Index loops mirror the published algorithms term by term.
 #![allow(clippy::needless_range_loop)]
 
-use super::events::{look_ahead, past_crossing, MAX_EVENT_REFINEMENTS};
-use super::system::{Forcing, System};
+use super::events::{look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS};
+use super::system::{Forcing, Piece, System, ANY_PIECE};
 
 /// Integrator tolerances and limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -158,6 +158,9 @@ pub struct Dp5<const N: usize> {
     forcing_end: Forcing,
     /// The switching function at the current point, when known (events only).
     g_now: Option<f64>,
+    /// The piece of the current point, whose formula the next step evaluates (events only;
+    /// None: not known yet, and `f` possibly of another piece).
+    piece: Option<Piece>,
 }
 
 impl<const N: usize> Dp5<N> {
@@ -189,6 +192,7 @@ impl<const N: usize> Dp5<N> {
             events: false,
             forcing_end: [0.0; 4],
             g_now: None,
+            piece: None,
         };
         me.h = me.initial_step(sys);
         me
@@ -196,9 +200,12 @@ impl<const N: usize> Dp5<N> {
 
     /// Locate sign changes of [`System::switching`] (the kinks p̄ = ±1 of the gear model):
     /// a trial step across one is replaced by a step that ends just past the crossing,
-    /// found on the trial's dense output, so no step straddles a kink. Off by default.
+    /// found on the trial's dense output, so no step straddles a kink, and every stage of a
+    /// step is evaluated on the [`Piece`] of the step's start ([`System::rhs_on`]), so that
+    /// no stage sees the other side of a kink the step ends just past. Off by default.
     pub fn set_events(&mut self, on: bool) {
         self.events = on;
+        self.piece = None;
     }
 
     /// Divide the squared error sum by `count` instead of `n_err`: for a state whose
@@ -269,6 +276,20 @@ impl<const N: usize> Dp5<N> {
         self.x = *x;
         sys.rhs(self.t, &self.x, &mut self.f);
         self.g_now = None;
+        self.piece = None;
+    }
+
+    /// The piece of the current point (events only), found, with `f` re-evaluated on it, when
+    /// not known.
+    fn current_piece<S: System<N>>(&mut self, sys: &S) -> Piece {
+        if let Some(piece) = self.piece {
+            return piece;
+        }
+        let forcing = sys.forcing(self.t);
+        let piece = sys.piece(self.t, &forcing, &self.x);
+        sys.rhs_on(self.t, &forcing, piece, &self.x, &mut self.f);
+        self.piece = Some(piece);
+        piece
     }
 
     /// Hairer's starting step (HNW I, §II.4): from ‖x‖, ‖f‖ and a trial Euler step.
@@ -310,10 +331,11 @@ impl<const N: usize> Dp5<N> {
     pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
         let mut resume: Option<f64> = None;
         let mut refinements = 0;
-        let g_start = if self.events {
-            self.g_now.unwrap_or_else(|| sys.switching(self.t, &self.x))
+        let (g_start, piece) = if self.events {
+            let g = self.g_now.unwrap_or_else(|| sys.switching(self.t, &self.x));
+            (g, self.current_piece(sys))
         } else {
-            0.0
+            (0.0, ANY_PIECE)
         };
         loop {
             if self.accepted + self.rejected >= self.tol.max_steps {
@@ -326,10 +348,16 @@ impl<const N: usize> Dp5<N> {
             }
             let h = self.h;
             let mut x_new = [0.0; N];
-            let err = self.attempt(sys, h, &mut x_new);
-            let mut g_end = 0.0;
+            let err = self.attempt(sys, h, piece, &mut x_new);
+            let (mut g_end, mut end_piece) = (0.0, piece);
             if self.events {
                 g_end = sys.switching_forced(self.t + h, &self.forcing_end, &x_new);
+                end_piece = sys.piece(self.t + h, &self.forcing_end, &x_new);
+                if traversed(piece, end_piece, g_start, g_end) {
+                    self.rejected += 1;
+                    self.h = 0.5 * h;
+                    continue;
+                }
                 let h_star = self.event_step(sys, h, &x_new, g_start, g_end);
                 if let Some(h_star) = h_star.filter(|_| refinements < MAX_EVENT_REFINEMENTS) {
                     // The trial is wasted: count it, and step to just past the crossing. The
@@ -348,6 +376,11 @@ impl<const N: usize> Dp5<N> {
                     self.h = self.h.max(h_old).min(self.tol.h_max);
                 }
                 if self.events {
+                    if end_piece != piece {
+                        // the end derivative of the piece the next step is on
+                        sys.rhs_on(self.t, &self.forcing_end, end_piece, &self.x, &mut self.f);
+                    }
+                    self.piece = Some(end_piece);
                     self.g_now = Some(g_end);
                     self.look_ahead(h, g_start, g_end);
                 }
@@ -422,10 +455,16 @@ impl<const N: usize> Dp5<N> {
         Ok(())
     }
 
-    /// One trial step of size h from the current point: the stages go into `self.k`, the
+    /// One trial step of size h from the current point, every stage on `piece`: the stages go into `self.k`, the
     /// 5th-order solution into `x_new`; returns the scaled error norm (≤ 1 accepts). The
     /// forcing of the five stage times is made first (the last two stages share t + h).
-    fn attempt<S: System<N>>(&mut self, sys: &S, h: f64, x_new: &mut [f64; N]) -> f64 {
+    fn attempt<S: System<N>>(
+        &mut self,
+        sys: &S,
+        h: f64,
+        piece: Piece,
+        x_new: &mut [f64; N],
+    ) -> f64 {
         let (t, x) = (self.t, &self.x);
         let fc = [
             sys.forcing(t + C2 * h),
@@ -441,19 +480,19 @@ impl<const N: usize> Dp5<N> {
         for i in 0..N {
             y[i] = x[i] + h * A21 * k[0][i];
         }
-        sys.rhs_forced(t + C2 * h, &fc[0], &y, &mut k[1]);
+        sys.rhs_on(t + C2 * h, &fc[0], piece, &y, &mut k[1]);
         for i in 0..N {
             y[i] = x[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
         }
-        sys.rhs_forced(t + C3 * h, &fc[1], &y, &mut k[2]);
+        sys.rhs_on(t + C3 * h, &fc[1], piece, &y, &mut k[2]);
         for i in 0..N {
             y[i] = x[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
         }
-        sys.rhs_forced(t + C4 * h, &fc[2], &y, &mut k[3]);
+        sys.rhs_on(t + C4 * h, &fc[2], piece, &y, &mut k[3]);
         for i in 0..N {
             y[i] = x[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
         }
-        sys.rhs_forced(t + C5 * h, &fc[3], &y, &mut k[4]);
+        sys.rhs_on(t + C5 * h, &fc[3], piece, &y, &mut k[4]);
         for i in 0..N {
             y[i] = x[i]
                 + h * (A61 * k[0][i]
@@ -462,7 +501,7 @@ impl<const N: usize> Dp5<N> {
                     + A64 * k[3][i]
                     + A65 * k[4][i]);
         }
-        sys.rhs_forced(t + h, &fc[4], &y, &mut k[5]);
+        sys.rhs_on(t + h, &fc[4], piece, &y, &mut k[5]);
         for i in 0..N {
             x_new[i] = x[i]
                 + h * (A71 * k[0][i]
@@ -471,7 +510,7 @@ impl<const N: usize> Dp5<N> {
                     + A75 * k[4][i]
                     + A76 * k[5][i]);
         }
-        sys.rhs_forced(t + h, &fc[4], x_new, &mut k[6]);
+        sys.rhs_on(t + h, &fc[4], piece, x_new, &mut k[6]);
         // The scaled errors two components at a time (the divisions of a pair are independent,
         // one packed division), summed one by one in component order.
         let (atol, rtol) = (self.tol.atol, self.tol.rtol);

@@ -1,8 +1,12 @@
 //! The kink-event rule both embedded integrators ([`super::dp5`], [`super::dop853`]) use for
 //! the contact kinks p̄ = ±1 of MODEL.md §9 (switching function p̄² − 1): a trial step across
 //! a sign change is replaced by one that ends just past it, found on the trial's own dense
-//! output; a step heading for a zero is capped so that it does not jump over a graze. One
+//! output; a step heading for a zero is capped so that it does not jump over a graze; every
+//! stage of a step is evaluated on its start's [`Piece`], and a step that ends on another
+//! piece without a sign change (over the whole backlash) is halved ([`traversed`]). One
 //! place, so the two methods cannot locate a kink differently.
+
+use super::system::Piece;
 
 /// Retries of a step towards a located kink before it is taken as it is.
 pub const MAX_EVENT_REFINEMENTS: u32 = 4;
@@ -15,10 +19,18 @@ pub const EVENT_LOOKAHEAD: f64 = 2.0;
 pub const EVENT_DEPTH: f64 = 1e-10;
 
 /// Whether a trial step from g0 to g1 crosses a zero of the switching function and does not
-/// already end within [`EVENT_DEPTH`] past it (what an integrator checks before it makes the
-/// trial's interpolant for [`past_crossing`]).
+/// already end within twice [`EVENT_DEPTH`] past it (what an integrator checks before it
+/// makes the trial's interpolant for [`past_crossing`]). Twice: a retry aimed at the depth
+/// lands on it to round-off, on either side, and is taken.
 pub fn crosses(g0: f64, g1: f64) -> bool {
-    g0 * g1 < 0.0 && (g0 * g1).is_finite() && g1.abs() > EVENT_DEPTH
+    g0 * g1 < 0.0 && (g0 * g1).is_finite() && g1.abs() > 2.0 * EVENT_DEPTH
+}
+
+/// Whether a trial step that began on `piece` ended on another one without the switching
+/// function changing sign (g0 to g1): a jump over the whole backlash inside one step, which a
+/// step evaluated on its start's piece must not take (the integrators halve it).
+pub fn traversed(piece: Piece, end_piece: Piece, g0: f64, g1: f64) -> bool {
+    end_piece != piece && g0 * g1 > 0.0
 }
 
 /// The fraction s ∈ (0, 1] of a trial step at which the switching function g, read on the
@@ -82,6 +94,13 @@ mod tests {
             None,
             "already there"
         );
+        assert_eq!(
+            past_crossing(|s| s - 1.0, -1.0, EVENT_DEPTH * (1.0 + 1e-6)),
+            None,
+            "a retry that landed on the depth"
+        );
+        assert!(traversed(2, 3, 1.0, 1.0) && !traversed(2, 2, 1.0, 1.0));
+        assert!(!traversed(1, 2, -1.0, 1.0), "a crossing, not a traverse");
     }
 
     #[test]

@@ -21,7 +21,7 @@
 //! the bearing coordinates held at zero; only q̄ and q̄′ are then active.
 
 use super::forcing::{Excitation, ForcingTable};
-use super::system::{Forcing, System};
+use super::system::{Forcing, Piece, System, ANY_PIECE};
 use crate::config::{DynamicsConfig, DynamicsModel};
 use crate::mesh::Coefficients;
 
@@ -62,6 +62,13 @@ pub struct MeshState {
 const ACTIVE_5DOF: [usize; 10] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9];
 const ACTIVE_1DOF: [usize; 2] = [0, 5];
 
+/// The teeth apart, |p̄| < 1: f(p̄) = 0 (a [`Piece`] of the gear model).
+pub const FREE: Piece = 1;
+/// Drive-side contact, p̄ > 1: f(p̄) = p̄ − 1.
+pub const DRIVE: Piece = 2;
+/// Back-side contact, p̄ < −1: f(p̄) = p̄ + 1.
+pub const BACK: Piece = 3;
+
 /// Backlash function f(p̄) and its derivative (MODEL.md §9, half backlash 1).
 #[inline(always)]
 pub fn backlash(p: f64) -> (f64, f64) {
@@ -71,6 +78,31 @@ pub fn backlash(p: f64) -> (f64, f64) {
         (p + 1.0, 1.0)
     } else {
         (0.0, 0.0)
+    }
+}
+
+/// f(p̄) and f′ by the formula of `piece` whatever side of the kinks p̄ is on ([`ANY_PIECE`]:
+/// [`backlash`]).
+#[inline(always)]
+pub fn backlash_on(p: f64, piece: Piece) -> (f64, f64) {
+    match piece {
+        FREE => (0.0, 0.0),
+        DRIVE => (p - 1.0, 1.0),
+        BACK => (p + 1.0, 1.0),
+        _ => backlash(p),
+    }
+}
+
+/// The piece of deflection p̄ moving at p̄′: by the side of the kinks, and exactly on one by
+/// where p̄′ takes it.
+#[inline]
+pub fn piece_of(p: f64, dp: f64) -> Piece {
+    if p > 1.0 || (p == 1.0 && dp > 0.0) {
+        DRIVE
+    } else if p < -1.0 || (p == -1.0 && dp < 0.0) {
+        BACK
+    } else {
+        FREE
     }
 }
 
@@ -202,10 +234,17 @@ impl Model {
     /// State derivative into `dx[0..10]`; returns k̄ f′(p̄), the stiffness seen by the
     /// tangent system.
     #[inline(always)]
-    fn state_rhs(&self, omega: f64, e: &Excitation, x: &[f64], dx: &mut [f64]) -> f64 {
+    fn state_rhs(
+        &self,
+        omega: f64,
+        e: &Excitation,
+        piece: Piece,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> f64 {
         let (k, g) = (e.k, e.g);
         let (p, dp) = self.deflection(omega, e.sin, e.cos, x);
-        let (fp, fprime) = backlash(p);
+        let (fp, fprime) = backlash_on(p, piece);
         let force = k * fp + self.two_zeta * dp;
         dx[..5].copy_from_slice(&x[5..10]);
         dx[5] = self.f_a - force + g;
@@ -265,7 +304,14 @@ impl Forced<'_> {
     /// `e` at the evaluation time given: for loops that tabulate the forcing themselves.
     #[inline(always)]
     pub fn rhs_with(&self, e: &Excitation, x: &[f64; 20], dx: &mut [f64; 20]) {
-        self.rhs_blocks(e, x, dx);
+        self.rhs_blocks(e, ANY_PIECE, x, dx);
+    }
+
+    /// The [`Piece`] of state x with the forcing `e` at its time.
+    #[inline]
+    pub fn piece_with(&self, e: &Excitation, x: &[f64]) -> Piece {
+        let (p, dp) = self.model.deflection(self.omega, e.sin, e.cos, x);
+        piece_of(p, dp)
     }
 
     /// p̄² − 1 with the forcing `e` at the evaluation time given.
@@ -285,10 +331,19 @@ impl Forced<'_> {
 }
 
 impl Forced<'_> {
-    /// The state (components 0..10) and every tangent block of 10 after it, with forcing `e`.
+    /// The state (components 0..10) and every tangent block of 10 after it, with forcing `e`,
+    /// on `piece`.
     #[inline(always)]
-    fn rhs_blocks<const N: usize>(&self, e: &Excitation, x: &[f64; N], dx: &mut [f64; N]) {
-        let kfp = self.model.state_rhs(self.omega, e, &x[..10], &mut dx[..10]);
+    fn rhs_blocks<const N: usize>(
+        &self,
+        e: &Excitation,
+        piece: Piece,
+        x: &[f64; N],
+        dx: &mut [f64; N],
+    ) {
+        let kfp = self
+            .model
+            .state_rhs(self.omega, e, piece, &x[..10], &mut dx[..10]);
         for j in 1..N / 10 {
             let r = 10 * j..10 * j + 10;
             self.model.tangent_rhs(kfp, &x[r.clone()], &mut dx[r]);
@@ -303,7 +358,7 @@ macro_rules! forced_system {
         impl System<$n> for Forced<'_> {
             #[inline]
             fn rhs(&self, t: f64, x: &[f64; $n], dx: &mut [f64; $n]) {
-                self.rhs_blocks(&self.excitation(t), x, dx);
+                self.rhs_blocks(&self.excitation(t), ANY_PIECE, x, dx);
             }
 
             fn switching(&self, t: f64, x: &[f64]) -> f64 {
@@ -317,7 +372,24 @@ macro_rules! forced_system {
 
             #[inline(always)]
             fn rhs_forced(&self, _t: f64, f: &Forcing, x: &[f64; $n], dx: &mut [f64; $n]) {
-                self.rhs_blocks(&Excitation::from_array(f), x, dx);
+                self.rhs_blocks(&Excitation::from_array(f), ANY_PIECE, x, dx);
+            }
+
+            #[inline(always)]
+            fn rhs_on(
+                &self,
+                _t: f64,
+                f: &Forcing,
+                piece: Piece,
+                x: &[f64; $n],
+                dx: &mut [f64; $n],
+            ) {
+                self.rhs_blocks(&Excitation::from_array(f), piece, x, dx);
+            }
+
+            #[inline]
+            fn piece(&self, _t: f64, f: &Forcing, x: &[f64]) -> Piece {
+                self.piece_with(&Excitation::from_array(f), x)
             }
 
             #[inline]

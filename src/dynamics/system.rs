@@ -13,6 +13,18 @@
 /// What [`System::forcing`] returns: up to four numbers that depend on t alone.
 pub type Forcing = [f64; 4];
 
+/// One smooth piece of a piecewise-smooth right-hand side (the gear model's free flight, drive
+/// contact and back contact, MODEL.md §9): with events on, the integrators evaluate every
+/// stage of a step on the piece its start is on ([`System::rhs_on`]), the piece's own formula
+/// continued smoothly across the kink, so that a high-order method sees a smooth problem
+/// inside every step; the kink itself is then crossed only at a step's end, located as an
+/// event. [`ANY_PIECE`] is the evaluation that picks the piece from the state itself.
+pub type Piece = u8;
+
+/// The piece of every evaluation is the one its own state is on (what [`System::rhs`] does;
+/// the only piece of a smooth system).
+pub const ANY_PIECE: Piece = 0;
+
 /// A right-hand side x′ = f(t, x) of fixed dimension N (the gear model and the reference
 /// problems implement it).
 pub trait System<const N: usize> {
@@ -42,5 +54,19 @@ pub trait System<const N: usize> {
     #[inline(always)]
     fn switching_forced(&self, t: f64, _forcing: &Forcing, x: &[f64]) -> f64 {
         self.switching(t, x)
+    }
+
+    /// The smooth piece the state x at t is on (at a kink itself, the one it is moving
+    /// into); the default: [`ANY_PIECE`], one piece.
+    #[inline(always)]
+    fn piece(&self, _t: f64, _forcing: &Forcing, _x: &[f64]) -> Piece {
+        ANY_PIECE
+    }
+
+    /// f(t, x) of piece `piece` (its formula even where x lies on another piece) into `dx`,
+    /// with `forcing` = [`System::forcing`]`(t)`; [`ANY_PIECE`] is [`System::rhs_forced`].
+    #[inline(always)]
+    fn rhs_on(&self, t: f64, forcing: &Forcing, _piece: Piece, x: &[f64; N], dx: &mut [f64; N]) {
+        self.rhs_forced(t, forcing, x, dx)
     }
 }

@@ -78,22 +78,26 @@ fn cheap(points: usize) -> String {
     )
 }
 
-/// Peak resident memory (kB) of `gearsweep args`, from wait4.
-// wait4 reaps the child itself, which clippy's zombie check cannot see
-#[allow(clippy::zombie_processes)]
+/// Peak resident memory (kB) of `gearsweep args`, measured by a small python3 parent. Not by
+/// wait4 on a child of this test process: Linux folds the spawning process's high-water RSS
+/// into the child's `ru_maxrss` at exec, so with other tests running in this process the
+/// figure was the harness's (58 MB once, against the reducer's 28 MB).
 fn peak_kb(args: &[&str]) -> i64 {
-    let child = gearsweep().args(args).spawn().unwrap();
-    let mut status = 0;
-    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = child.id() as libc::pid_t;
-    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    assert_eq!(r, pid);
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "{args:?} failed"
-    );
-    usage.ru_maxrss
+    let script = "import resource, subprocess, sys\n\
+                  r = subprocess.run(sys.argv[1:])\n\
+                  print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n\
+                  sys.exit(r.returncode)";
+    let out = std::process::Command::new("python3")
+        .args(["-c", script, env!("CARGO_BIN_EXE_gearsweep")])
+        .args(args)
+        .output()
+        .expect("python3 runs");
+    assert!(out.status.success(), "{args:?} failed");
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .last()
+        .and_then(|l| l.trim().parse().ok())
+        .expect("a peak in kB")
 }
 
 /// The stated bound of the reducer's memory, MB: the binary and HDF5 (about 15 MB here),

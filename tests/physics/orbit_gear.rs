@@ -177,18 +177,20 @@ fn failures_are_values() {
     assert_eq!(o.class.code(), 5);
 }
 
-/// The adaptive transient at work (issue 3, fact b): with f_m = 0.1 at Ω = 1.845 the motion
-/// is chaotic for about 1700 periods and then settles on P-3. A fixed 1000-period transient
+/// The adaptive transient at work (issue 3, fact b): with f_m = 0.1 at Ω = 1.88 the motion
+/// is chaotic for about 1760 periods and then settles on P-3. A fixed 1000-period transient
 /// labels it chaotic; the default (up to 3000, ended by the repetition test) finds P-3 with
 /// the stable orbit's exponent −c̄/2. (How long a chaotic transient lasts depends on the
 /// exact step sequence: when the integrator's kink look-ahead changed it, Ω = 1.85 — chaotic
 /// for 2688 periods before — stayed chaotic past 3000, so the test moved to 1.865; when the
 /// forcing became a table (issue 24: the same k̄, ḡ to round-off) the transient at 1.865
-/// fell from 1744 to 832 periods, so it moved to 1.845: 1728.)
+/// fell from 1744 to 832 periods, so it moved to 1.845: 1728; with DOP853 the default and
+/// every stage on its step's piece 1.845 settles after 1312 periods but a fixed 1000 calls it
+/// unsettled, not chaotic, so it moved to 1.88: 1760.)
 #[test]
 fn adaptive_transient_outlasts_transient_chaos() {
     let (model, mut s, x0, _) = setup("[dynamics]\nf_m = 0.1\n");
-    let o = run_orbit(&model, &s, 1.845, &x0);
+    let o = run_orbit(&model, &s, 1.88, &x0);
     assert_eq!(
         (o.class, o.period),
         (OrbitClass::Periodic, 3),
@@ -201,6 +203,36 @@ fn adaptive_transient_outlasts_transient_chaos() {
     assert!((o.lle_per_tau + 0.005).abs() < 0.001, "{}", o.lle_per_tau);
     assert!(o.floquet_max_abs < 1.0);
     s.record.transient_max_periods = 1000;
-    let fixed = run_orbit(&model, &s, 1.845, &x0);
+    let fixed = run_orbit(&model, &s, 1.88, &x0);
     assert_eq!(fixed.class, OrbitClass::Chaotic, "{}", fixed.class_label());
+}
+
+/// Across contact loss (f_m = 0.1, Ω = 0.70: a P-2 orbit whose teeth separate twice a
+/// period), both integrators follow their tolerance: at rtol 1e-10 the Poincaré points of the
+/// first 20 periods lie within 3e-9 of the other method's rtol-1e-13 run (DOP853 1.1e-9, DP5
+/// 4.7e-10 measured; the error of one point is rtol times the ~10 steps' growth along the
+/// orbit), and the two rtol-1e-13 runs agree to 5e-12 (6e-13 measured). Before the stages of
+/// a step were evaluated on the piece of its start, DOP853's stages saw the far side of the
+/// kink its step ends on: 2.9e-8 and 1.3e-11, the test's failure.
+#[test]
+fn both_integrators_follow_rtol_across_contact_loss() {
+    use gearsweep::dynamics::harness::{poincare_error, run_periods};
+    use gearsweep::dynamics::integrator::Method;
+    let (model, s, x0, _) = setup("[dynamics]\nf_m = 0.1");
+    let (omega, periods) = (0.70, 20);
+    let sys = model.at(omega);
+    let tol = |rtol: f64, atol: f64| Tolerances {
+        rtol,
+        atol,
+        ..s.tol
+    };
+    let run = |m: Method, t: Tolerances| run_periods(&sys, m, t, &x0, periods, true).unwrap();
+    let fine = [Method::Dp5, Method::Dop853].map(|m| run(m, tol(1e-13, 1e-15)).sections);
+    let agree = poincare_error(&model, omega, &fine[0], &fine[1]);
+    assert!(agree < 5e-12, "the two references differ by {agree:e}");
+    for (m, other) in [(Method::Dp5, &fine[1]), (Method::Dop853, &fine[0])] {
+        let loose = run(m, tol(1e-10, 1e-11)).sections;
+        let err = poincare_error(&model, omega, &loose, other);
+        assert!(err < 3e-9, "{}: error {err:e} at rtol 1e-10", m.name());
+    }
 }
