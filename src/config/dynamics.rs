@@ -206,8 +206,9 @@ pub struct IntegratorConfig {
     /// 1 M steps; the measurements are in sweeps/README.md).
     pub max_steps: u64,
     /// Locate the contact kinks p̄ = ±1 as events and never step across one (default true:
-    /// with contact loss it makes the Poincaré points 60–1000 times more accurate at the same
-    /// tolerance with up to 22 % fewer steps; `gearsweep bench --section events`).
+    /// with contact loss it makes the Poincaré points 40–200 times more accurate at the same
+    /// tolerance with up to half the steps; `gearsweep bench --section events`). With events
+    /// every stage of a step is evaluated on the piece of the step's start.
     pub events: bool,
 }
 
