@@ -24,7 +24,9 @@
 #![allow(clippy::needless_range_loop, clippy::excessive_precision)]
 
 use super::dp5::{IntegrationError, StepCounts, Tolerances};
-use super::events::{crosses, look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS};
+use super::events::{
+    crosses, enter_piece, look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS,
+};
 use super::system::{Forcing, Piece, System, ANY_PIECE};
 
 const C2: f64 = 0.526001519587677318785587544488e-1;
@@ -371,14 +373,9 @@ impl<const N: usize> Dop853<N> {
     /// The piece of the current point (events only), found, with `f` re-evaluated on it, when
     /// not known.
     fn current_piece<S: System<N>>(&mut self, sys: &S) -> Piece {
-        if let Some(piece) = self.piece {
-            return piece;
-        }
-        let forcing = sys.forcing(self.t);
-        let piece = sys.piece(self.t, &forcing, &self.x);
-        sys.rhs_on(self.t, &forcing, piece, &self.x, &mut self.f);
-        self.piece = Some(piece);
-        piece
+        *self
+            .piece
+            .get_or_insert_with(|| enter_piece(sys, self.t, &self.x, &mut self.f))
     }
 
     /// Hairer's starting step for order 8 (HNW I, §II.4).

@@ -10,7 +10,7 @@
 // Index loops mirror the published algorithms term by term.
 #![allow(clippy::needless_range_loop)]
 
-use super::events::{look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS};
+use super::events::{enter_piece, look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS};
 use super::system::{Forcing, Piece, System, ANY_PIECE};
 
 /// Integrator tolerances and limits.
@@ -282,14 +282,9 @@ impl<const N: usize> Dp5<N> {
     /// The piece of the current point (events only), found, with `f` re-evaluated on it, when
     /// not known.
     fn current_piece<S: System<N>>(&mut self, sys: &S) -> Piece {
-        if let Some(piece) = self.piece {
-            return piece;
-        }
-        let forcing = sys.forcing(self.t);
-        let piece = sys.piece(self.t, &forcing, &self.x);
-        sys.rhs_on(self.t, &forcing, piece, &self.x, &mut self.f);
-        self.piece = Some(piece);
-        piece
+        *self
+            .piece
+            .get_or_insert_with(|| enter_piece(sys, self.t, &self.x, &mut self.f))
     }
 
     /// Hairer's starting step (HNW I, §II.4): from ‖x‖, ‖f‖ and a trial Euler step.
@@ -455,9 +450,10 @@ impl<const N: usize> Dp5<N> {
         Ok(())
     }
 
-    /// One trial step of size h from the current point, every stage on `piece`: the stages go into `self.k`, the
-    /// 5th-order solution into `x_new`; returns the scaled error norm (≤ 1 accepts). The
-    /// forcing of the five stage times is made first (the last two stages share t + h).
+    /// One trial step of size h from the current point, every stage on `piece`: the stages go
+    /// into `self.k`, the 5th-order solution into `x_new`; returns the scaled error norm (≤ 1
+    /// accepts). The forcing of the five stage times is made first (the last two stages share
+    /// t + h).
     fn attempt<S: System<N>>(
         &mut self,
         sys: &S,

@@ -6,7 +6,7 @@
 //! piece without a sign change (over the whole backlash) is halved ([`traversed`]). One
 //! place, so the two methods cannot locate a kink differently.
 
-use super::system::Piece;
+use super::system::{Piece, System};
 
 /// Retries of a step towards a located kink before it is taken as it is.
 pub const MAX_EVENT_REFINEMENTS: u32 = 4;
@@ -77,6 +77,21 @@ pub fn look_ahead(h_next: f64, h: f64, g_start: f64, g_end: f64, h_floor: f64) -
     } else {
         h_next
     }
+}
+
+/// The piece of the point (t, x), with its derivative `f` re-evaluated on that piece (what a
+/// step on it takes as its first stage): for an integrator that does not know its current
+/// point's piece (after its start, a reset, or events switched on).
+pub fn enter_piece<S: System<N>, const N: usize>(
+    sys: &S,
+    t: f64,
+    x: &[f64; N],
+    f: &mut [f64; N],
+) -> Piece {
+    let forcing = sys.forcing(t);
+    let piece = sys.piece(t, &forcing, x);
+    sys.rhs_on(t, &forcing, piece, x, f);
+    piece
 }
 
 #[cfg(test)]
