@@ -2,6 +2,9 @@
 //! the Newton solver in `line.rs` (the Jacobian is dense because every film thickness depends
 //! on every pressure through the deformation integral). Allocation-free: the caller owns the
 //! matrix, the pivot vector and the right-hand side.
+//!
+//! Also a tridiagonal LU with partial pivoting (LAPACK's `dgttrf`/`dgttrs`), the O(n) part of
+//! the energy equation's station solve (`station.rs`: tridiagonal plus rank two).
 
 /// Factor the n×n row-major matrix `a` in place (L unit-lower below, U on and above the
 /// diagonal), recording row swaps in `piv`. Returns false if a pivot is zero or not finite.
@@ -58,6 +61,89 @@ pub fn lu_solve(a: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
     }
 }
 
+/// A tridiagonal matrix in LAPACK's layout, factored in place by [`Tridiagonal::factor`]:
+/// `dl[i]` = A[i+1][i], `d[i]` = A[i][i], `du[i]` = A[i][i+1]; after factoring, `du2` holds
+/// the second superdiagonal of U that row interchanges create and `swap[i]` whether rows i
+/// and i + 1 were interchanged. Allocates only in [`Tridiagonal::new`].
+#[derive(Debug, Clone)]
+pub struct Tridiagonal {
+    /// Subdiagonal (n − 1 used), then the multipliers of L.
+    pub dl: Vec<f64>,
+    /// Diagonal, then U's diagonal.
+    pub d: Vec<f64>,
+    /// Superdiagonal (n − 1 used), then U's first superdiagonal.
+    pub du: Vec<f64>,
+    du2: Vec<f64>,
+    swap: Vec<bool>,
+}
+
+impl Tridiagonal {
+    /// Storage for n × n.
+    pub fn new(n: usize) -> Self {
+        Tridiagonal {
+            dl: vec![0.0; n],
+            d: vec![0.0; n],
+            du: vec![0.0; n],
+            du2: vec![0.0; n],
+            swap: vec![false; n],
+        }
+    }
+
+    /// Factor the first `n` rows in place (Gaussian elimination with partial pivoting);
+    /// false if a pivot is zero or not finite.
+    pub fn factor(&mut self, n: usize) -> bool {
+        let (dl, d, du, du2) = (&mut self.dl, &mut self.d, &mut self.du, &mut self.du2);
+        for i in 0..n.saturating_sub(1) {
+            du2[i] = 0.0;
+            if d[i].abs() >= dl[i].abs() {
+                self.swap[i] = false;
+                if d[i] != 0.0 {
+                    let f = dl[i] / d[i];
+                    dl[i] = f;
+                    d[i + 1] -= f * du[i];
+                }
+            } else {
+                self.swap[i] = true;
+                let f = d[i] / dl[i];
+                d[i] = dl[i];
+                dl[i] = f;
+                let t = du[i];
+                du[i] = d[i + 1];
+                d[i + 1] = t - f * d[i + 1];
+                if i + 2 < n {
+                    du2[i] = du[i + 1];
+                    du[i + 1] *= -f;
+                }
+            }
+        }
+        d[..n].iter().all(|v| *v != 0.0 && v.is_finite())
+    }
+
+    /// Solve A x = b for the first `n` rows with the factors of [`Tridiagonal::factor`]; `b`
+    /// is overwritten by x.
+    pub fn solve(&self, n: usize, b: &mut [f64]) {
+        for i in 0..n.saturating_sub(1) {
+            if self.swap[i] {
+                let t = b[i] - self.dl[i] * b[i + 1];
+                b[i] = b[i + 1];
+                b[i + 1] = t;
+            } else {
+                b[i + 1] -= self.dl[i] * b[i];
+            }
+        }
+        for i in (0..n).rev() {
+            let mut v = b[i];
+            if i + 1 < n {
+                v -= self.du[i] * b[i + 1];
+            }
+            if i + 2 < n {
+                v -= self.du2[i] * b[i + 2];
+            }
+            b[i] = v / self.d[i];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -84,6 +170,36 @@ mod tests {
         lu_solve(&a, n, &piv, &mut b);
         for (x, y) in b.iter().zip(&x0) {
             assert!((x - y).abs() < 1e-10);
+        }
+    }
+
+    /// A tridiagonal system that needs row interchanges (small diagonal) against the dense LU.
+    #[test]
+    fn tridiagonal_solve_matches_the_dense_one() {
+        for n in [1usize, 2, 3, 7, 41] {
+            let mut t = Tridiagonal::new(n);
+            let mut a = vec![0.0; n * n];
+            for i in 0..n {
+                t.d[i] = if i % 3 == 0 { 1e-3 } else { 2.0 + i as f64 };
+                a[i * n + i] = t.d[i];
+                if i + 1 < n {
+                    t.dl[i] = 1.5 - 0.1 * i as f64;
+                    t.du[i] = -0.7 + 0.05 * i as f64;
+                    a[(i + 1) * n + i] = t.dl[i];
+                    a[i * n + i + 1] = t.du[i];
+                }
+            }
+            let b0: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 0.3).collect();
+            let mut piv = vec![0; n];
+            assert!(lu_factor(&mut a, n, &mut piv));
+            let mut want = b0.clone();
+            lu_solve(&a, n, &piv, &mut want);
+            assert!(t.factor(n));
+            let mut got = b0.clone();
+            t.solve(n, &mut got);
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() < 1e-12 * (1.0 + w.abs()), "{n}: {g} vs {w}");
+            }
         }
     }
 

@@ -177,12 +177,13 @@ impl CoupledFilm for LineSolver {
         eprintln!(
             "update {update}: change {change:.3e} K at node {i} (x/a {:.3}, layer {k}), \
              hottest {hottest:.1} K, Newton {it} (step {step:.2e}), P {:.3}, H {:.4}, h0 {:.4e}, \
-             station residual {:.2e} K",
+             station residual {:.2e} K at node {}",
             self.grid.x()[i],
             self.reynolds.p()[i],
             self.reynolds.h()[i],
             self.reynolds.h0(),
-            heat.thermal.worst_station_residual_k()
+            heat.thermal.worst_station_residual_k(),
+            heat.thermal.worst_station_node()
         );
     }
 }

@@ -32,6 +32,18 @@ const STATION_MAX_STEP_K: f64 = 50.0;
 /// Station Newton converged when the largest temperature step is below this, K.
 const STATION_TOL_K: f64 = 1e-7;
 
+/// A station's Newton step from the tridiagonal-plus-rank-two solve is kept when J·δ + r is
+/// below this fraction of |J|·|δ| + |r| in every row (else the dense LU is used).
+const WOODBURY_ACCURACY: f64 = 1e-9;
+
+/// A station left above this residual (K, the scaled one of
+/// [`Thermal::worst_station_residual_k`]) is solved once more from its upstream neighbour's
+/// temperatures (solved stations are left below 1e-6 K).
+const STATION_RETRY_K: f64 = 1e-4;
+
+/// Refinements of the Woodbury step at most before the dense LU is used.
+const WOODBURY_REFINEMENTS: usize = 2;
+
 /// Lowest iterate temperature, as a fraction of the way from T∞ to T0 (the converged
 /// discrete field never falls below T0; a mid-iteration Jaeger history can ask for less).
 const ITERATE_FLOOR: f64 = 0.25;
@@ -86,36 +98,63 @@ impl Thermal {
     ) {
         let c = self.frozen_terms(lub, inp, t, i, wall1, wall2);
         let nz = self.layers;
-        self.g = inp.g_pa_per_m[i];
         let floor = lub.t_inf_k + ITERATE_FLOOR * (lub.t0_k - lub.t_inf_k);
+        self.g = inp.g_pa_per_m[i];
         for k in 0..nz {
             self.theta[k] = t[i * nz + k].max(floor);
         }
-        let mut merit = self.station_residual(lub, inp, i, &c);
+        let merit = self.station_newton(lub, inp, i, &c, floor);
+        if merit.sqrt() > STATION_RETRY_K && i > 1 {
+            // no root from the station's own last temperatures: once more from its upstream
+            // neighbour's, the better of the two kept
+            self.theta_keep.copy_from_slice(&self.theta);
+            let g_keep = self.g;
+            self.g = inp.g_pa_per_m[i];
+            for k in 0..nz {
+                self.theta[k] = t[(i - 1) * nz + k].max(floor);
+            }
+            if self.station_newton(lub, inp, i, &c, floor) >= merit {
+                self.theta.copy_from_slice(&self.theta_keep);
+                self.g = g_keep;
+            }
+        }
+        let merit = self.station_residual(lub, inp, i, &c);
+        if merit.sqrt() > self.worst_station_k {
+            self.worst_station_k = merit.sqrt();
+            self.worst_station_node = i;
+        }
+    }
+
+    /// Newton's method on the station from `theta` (and `g`): line search on the merit, a
+    /// Levenberg–Marquardt step where that fails; returns the merit where it stopped.
+    fn station_newton(
+        &mut self,
+        lub: &Lubricant,
+        inp: &SweepInput,
+        i: usize,
+        c: &StationCoefficients,
+        floor: f64,
+    ) -> f64 {
+        let mut merit = self.station_residual(lub, inp, i, c);
         for _ in 0..STATION_ITERATIONS {
             // `station_residual` left the residual and the Jacobian at `theta`
-            if !lu_factor(&mut self.jac, nz, &mut self.piv) {
+            if !self.newton_step() {
                 break;
             }
-            for k in 0..nz {
-                self.step[k] = -self.res[k];
-            }
-            lu_solve(&self.jac, nz, &self.piv, &mut self.step);
             let big = self.largest_step();
             if big < STATION_TOL_K {
                 break;
             }
-            let next = match self.station_line_search(lub, inp, i, &c, merit, big, floor) {
+            let next = match self.station_line_search(lub, inp, i, c, merit, big, floor) {
                 Some(m) => Some(m),
-                None => self.station_lm_step(lub, inp, i, &c, merit, floor),
+                None => self.station_lm_step(lub, inp, i, c, merit, floor),
             };
             match next {
                 Some(m) => merit = m,
                 None => break,
             }
         }
-        let merit = self.station_residual(lub, inp, i, &c);
-        self.worst_station_k = self.worst_station_k.max(merit.sqrt());
+        merit
     }
 
     /// Residual of the station at `theta` (into `res`, Jacobian pieces refreshed) and its
@@ -132,7 +171,7 @@ impl Thermal {
         let nz = self.layers;
         (0..nz)
             .map(|k| {
-                let d = self.jac[k * nz + k].abs().max(f64::MIN_POSITIVE);
+                let d = self.jacobian_diagonal(k).abs().max(f64::MIN_POSITIVE);
                 (self.res[k] / d).powi(2)
             })
             .sum()
@@ -187,6 +226,7 @@ impl Thermal {
     ) -> Option<f64> {
         let nz = self.layers;
         self.station_residual(lub, inp, i, c);
+        self.dense_jacobian();
         for k in 0..nz {
             let d = self.jac[k * nz + k].abs().max(f64::MIN_POSITIVE);
             for m in 0..nz {
@@ -409,52 +449,208 @@ impl Thermal {
         (coef, value)
     }
 
-    /// Residual (into `res`) and Jacobian (into `jac`) of the station at `theta`, and the
-    /// heat fluxes into the two solids (into `wall_q`).
+    /// Residual (into `res`) and Jacobian of the station at `theta`, and the heat fluxes into
+    /// the two solids (into `wall_q`). The Jacobian is tridiagonal (conduction and upwind
+    /// convection couple a layer to its neighbours) plus rank two (the dissipation of every
+    /// layer moves with τ1 and g, which every layer's temperature moves): J = T + u1 sbᵀ +
+    /// u2 scᵀ, T into `tri`, u1, u2 into `ru1`, `ru2` (sb, sc are `dissipation_at`'s).
     fn station_system(&mut self, c: &StationCoefficients) {
         let nz = self.layers;
         let top = nz - 1;
-        self.jac.fill(0.0);
         let kdz = c.fill * c.k / c.dz;
         for k in 0..nz {
             let (coef, cv) = self.convection(c, k);
             let th = &self.theta;
+            let tri = &mut self.tri;
             // row weight of the dissipation, of the convection, and the rest of row k
             let (weight, wc, r) = if k == 0 || k == top {
                 let (b, base) = if k == 0 { c.w1 } else { c.w2 };
                 let nb = if k == 0 { 1 } else { top - 1 };
                 let q = kdz * (th[nb] - th[k]) + c.fill * 0.5 * c.dz * self.sd[k] - cv;
+                tri.d[k] = 1.0 + b * kdz;
                 if k == 0 {
                     self.wall_q.0 = q;
+                    tri.du[0] = -b * kdz;
                 } else {
                     self.wall_q.1 = q;
+                    tri.dl[top - 1] = -b * kdz;
                 }
-                self.jac[k * nz + k] = 1.0 + b * kdz;
-                self.jac[k * nz + nb] = -b * kdz;
                 (b * c.fill * 0.5 * c.dz, b, th[k] - b * q - base)
             } else {
-                self.jac[k * nz + k] = 2.0 * c.kc;
-                self.jac[k * nz + k - 1] = -c.kc;
-                self.jac[k * nz + k + 1] = -c.kc;
+                tri.d[k] = 2.0 * c.kc;
+                tri.dl[k - 1] = -c.kc;
+                tri.du[k] = -c.kc;
                 let wc = 1.0 / (c.fill * c.dz);
                 let r = c.kc * (2.0 * th[k] - th[k - 1] - th[k + 1]) + wc * cv - self.sd[k];
                 (1.0, wc, r)
             };
-            // convection (linear at the frozen flow)
-            for (o, &v) in coef.iter().enumerate() {
-                if (1..=nz).contains(&(k + o)) {
-                    self.jac[k * nz + k + o - 1] += wc * v;
-                }
+            // convection (linear at the frozen flow) on θ_{k−1}, θ_k, θ_{k+1}
+            if k > 0 {
+                tri.dl[k - 1] += wc * coef[0];
+            }
+            tri.d[k] += wc * coef[1];
+            if k < top {
+                tri.du[k] += wc * coef[2];
             }
             // dissipation: ∂S_k/∂T_m = δ_km d_k + a_k (c1_m + ζ_k h c2_m)
-            self.jac[k * nz + k] -= weight * self.sdiag[k];
+            tri.d[k] -= weight * self.sdiag[k];
             let zh = self.col.zeta(k) * self.h;
-            for m in 0..nz {
-                self.jac[k * nz + m] -= weight * self.sa[k] * (self.sb[m] + zh * self.sc[m]);
-            }
+            self.ru1[k] = -weight * self.sa[k];
+            self.ru2[k] = -weight * self.sa[k] * zh;
             self.res[k] = r;
         }
     }
+
+    /// Diagonal entry k of the station's Jacobian (after [`Self::station_system`]).
+    fn jacobian_diagonal(&self, k: usize) -> f64 {
+        self.tri.d[k] + self.ru1[k] * self.sb[k] + self.ru2[k] * self.sc[k]
+    }
+
+    /// The station's Jacobian written out dense into `jac` (after [`Self::station_system`]).
+    pub(super) fn dense_jacobian(&mut self) {
+        let nz = self.layers;
+        for k in 0..nz {
+            let row = &mut self.jac[k * nz..(k + 1) * nz];
+            for (m, v) in row.iter_mut().enumerate() {
+                *v = self.ru1[k] * self.sb[m] + self.ru2[k] * self.sc[m];
+            }
+            row[k] += self.tri.d[k];
+            if k > 0 {
+                row[k - 1] += self.tri.dl[k - 1];
+            }
+            if k + 1 < nz {
+                row[k + 1] += self.tri.du[k];
+            }
+        }
+    }
+
+    /// The Newton step −J⁻¹ r into `step` (after [`Self::station_system`]): the tridiagonal
+    /// part factored with partial pivoting and the rank-two part by the Woodbury formula,
+    /// O(nz) instead of the dense LU's O(nz³), refined (up to [`WOODBURY_REFINEMENTS`] times)
+    /// until J·step + r is small against |J|·|step| + |r| — the rank-two part can be far
+    /// larger than T, and the unrefined formula then leaves a backward error of 1e-5
+    /// (measured, 30 m/s); the dense LU when that fails. False if J is singular.
+    fn newton_step(&mut self) -> bool {
+        let nz = self.layers;
+        for k in 0..nz {
+            self.step[k] = -self.res[k];
+        }
+        if self.woodbury_prepare() {
+            self.woodbury_apply(Buffer::Step);
+            for _ in 0..=WOODBURY_REFINEMENTS {
+                if !self.step[..nz].iter().all(|v| v.is_finite()) {
+                    break;
+                }
+                if self.step_defect() {
+                    return true;
+                }
+                self.woodbury_apply(Buffer::Defect);
+                for k in 0..nz {
+                    self.step[k] += self.wdef[k];
+                }
+            }
+        }
+        self.dense_jacobian();
+        if !lu_factor(&mut self.jac, nz, &mut self.piv) {
+            return false;
+        }
+        for k in 0..nz {
+            self.step[k] = -self.res[k];
+        }
+        lu_solve(&self.jac, nz, &self.piv, &mut self.step);
+        true
+    }
+
+    /// Factor T into `tri_f`, Z = T⁻¹ [u1 u2] into `wz1`, `wz2` and the capacitance matrix
+    /// C = I + Vᵀ Z (V = [sb sc]) into `cap`; false if T or C is singular.
+    fn woodbury_prepare(&mut self) -> bool {
+        let nz = self.layers;
+        self.tri_f.dl[..nz].copy_from_slice(&self.tri.dl[..nz]);
+        self.tri_f.d[..nz].copy_from_slice(&self.tri.d[..nz]);
+        self.tri_f.du[..nz].copy_from_slice(&self.tri.du[..nz]);
+        if !self.tri_f.factor(nz) {
+            return false;
+        }
+        self.wz1[..nz].copy_from_slice(&self.ru1[..nz]);
+        self.wz2[..nz].copy_from_slice(&self.ru2[..nz]);
+        self.tri_f.solve(nz, &mut self.wz1);
+        self.tri_f.solve(nz, &mut self.wz2);
+        let (sb, sc) = (&self.sb[..nz], &self.sc[..nz]);
+        let c = [
+            1.0 + dot(sb, &self.wz1),
+            dot(sb, &self.wz2),
+            dot(sc, &self.wz1),
+            1.0 + dot(sc, &self.wz2),
+        ];
+        let det = c[0] * c[3] - c[1] * c[2];
+        self.cap = [c[3] / det, -c[1] / det, -c[2] / det, c[0] / det];
+        det.abs() > 1e-12 * (c[0] * c[3]).abs().max((c[1] * c[2]).abs())
+            && self.cap.iter().all(|v| v.is_finite())
+    }
+
+    /// `buf` ← J⁻¹ `buf` with the factors of [`Self::woodbury_prepare`]: x = y − Z C⁻¹ Vᵀ y,
+    /// y = T⁻¹ b.
+    fn woodbury_apply(&mut self, which: Buffer) {
+        let nz = self.layers;
+        let buf = match which {
+            Buffer::Step => &mut self.step,
+            Buffer::Defect => &mut self.wdef,
+        };
+        self.tri_f.solve(nz, buf);
+        let (v1, v2) = (dot(&self.sb[..nz], buf), dot(&self.sc[..nz], buf));
+        let a1 = self.cap[0] * v1 + self.cap[1] * v2;
+        let a2 = self.cap[2] * v1 + self.cap[3] * v2;
+        for k in 0..nz {
+            buf[k] -= a1 * self.wz1[k] + a2 * self.wz2[k];
+        }
+    }
+
+    /// The defect −(J·`step` + r) into `wdef` (J in its compact form, O(nz)); whether it is
+    /// within [`WOODBURY_ACCURACY`] of |J|·|step| + |r| in every row.
+    fn step_defect(&mut self) -> bool {
+        let nz = self.layers;
+        let x = &self.step;
+        let (mut p1, mut p2, mut a1, mut a2) = (0.0, 0.0, 0.0, 0.0);
+        for m in 0..nz {
+            p1 += self.sb[m] * x[m];
+            p2 += self.sc[m] * x[m];
+            a1 += (self.sb[m] * x[m]).abs();
+            a2 += (self.sc[m] * x[m]).abs();
+        }
+        let mut ok = true;
+        for k in 0..nz {
+            let t = &self.tri;
+            let mut jx = t.d[k] * x[k] + self.ru1[k] * p1 + self.ru2[k] * p2;
+            let mut bound = (t.d[k] * x[k]).abs() + (self.ru1[k] * a1).abs();
+            bound += (self.ru2[k] * a2).abs() + self.res[k].abs();
+            if k > 0 {
+                jx += t.dl[k - 1] * x[k - 1];
+                bound += (t.dl[k - 1] * x[k - 1]).abs();
+            }
+            if k + 1 < nz {
+                jx += t.du[k] * x[k + 1];
+                bound += (t.du[k] * x[k + 1]).abs();
+            }
+            let defect = -(jx + self.res[k]);
+            self.wdef[k] = defect;
+            ok &= defect.abs() <= WOODBURY_ACCURACY * bound;
+        }
+        ok
+    }
+}
+
+/// Which station vector [`Thermal::woodbury_apply`] works on.
+#[derive(Debug, Clone, Copy)]
+enum Buffer {
+    /// The Newton step.
+    Step,
+    /// The defect of the last step (a refinement).
+    Defect,
+}
+
+/// Σ a_k b_k.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 #[cfg(test)]
@@ -545,6 +741,7 @@ mod tests {
                 th.g = g;
                 th.dissipation_at(&lub, &inp, 1);
                 th.station_system(&c);
+                th.dense_jacobian();
                 th.res.clone()
             };
             residual(&mut th, &theta0);

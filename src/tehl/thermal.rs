@@ -55,6 +55,7 @@
 //! A surface slower than the Péclet number `solid_min_peclet` is treated as moving at it
 //! (assumption: the high-Péclet integral diverges as u_i → 0).
 
+use super::dense::Tridiagonal;
 use super::lubricant::Lubricant;
 use super::rheology::{Column, Law};
 use crate::config::{SolidTemperature, TehlConfig};
@@ -356,6 +357,16 @@ pub struct Thermal {
     pub(super) flux: Vec<f64>,
     pub(super) col: Column,
     pub(super) jac: Vec<f64>,
+    /// The station Jacobian's tridiagonal part, its factors, its rank-two columns and the
+    /// Woodbury solves T⁻¹u (`station.rs`).
+    pub(super) tri: Tridiagonal,
+    pub(super) tri_f: Tridiagonal,
+    pub(super) ru1: Vec<f64>,
+    pub(super) ru2: Vec<f64>,
+    pub(super) wz1: Vec<f64>,
+    pub(super) wz2: Vec<f64>,
+    pub(super) wdef: Vec<f64>,
+    pub(super) cap: [f64; 4],
     /// Levenberg–Marquardt work space of a station (`station.rs`): J with scaled rows, JᵀJ,
     /// Jᵀr.
     pub(super) lm_j: Vec<f64>,
@@ -366,6 +377,7 @@ pub struct Thermal {
     pub(super) step: Vec<f64>,
     pub(super) theta: Vec<f64>,
     pub(super) theta_save: Vec<f64>,
+    pub(super) theta_keep: Vec<f64>,
     pub(super) prev: Vec<f64>,
     pub(super) next: Vec<f64>,
     pub(super) fprev: Vec<f64>,
@@ -384,6 +396,8 @@ pub struct Thermal {
     pub(super) wall_q: (f64, f64),
     /// Largest scaled residual √Σ(r_k/J_kk)² (K) a station was left at in the last sweep.
     pub(super) worst_station_k: f64,
+    /// The station of [`Thermal::worst_station_residual_k`].
+    pub(super) worst_station_node: usize,
 }
 
 impl Thermal {
@@ -402,6 +416,14 @@ impl Thermal {
             flux: z(nodes * layers),
             col: Column::new(layers),
             jac: z(layers * layers),
+            tri: Tridiagonal::new(layers),
+            tri_f: Tridiagonal::new(layers),
+            ru1: z(layers),
+            ru2: z(layers),
+            wz1: z(layers),
+            wz2: z(layers),
+            wdef: z(layers),
+            cap: [0.0; 4],
             lm_j: z(layers * layers),
             lm_a: z(layers * layers),
             lm_g: z(layers),
@@ -410,6 +432,7 @@ impl Thermal {
             step: z(layers),
             theta: z(layers),
             theta_save: z(layers),
+            theta_keep: z(layers),
             prev: z(layers),
             next: z(layers),
             fprev: z(layers),
@@ -427,6 +450,7 @@ impl Thermal {
             g: 0.0,
             wall_q: (0.0, 0.0),
             worst_station_k: 0.0,
+            worst_station_node: 0,
         }
     }
 
@@ -446,6 +470,11 @@ impl Thermal {
     /// stays where it was) leaves kelvins here while the field stops changing.
     pub fn worst_station_residual_k(&self) -> f64 {
         self.worst_station_k
+    }
+
+    /// The station (node) the last sweep left at [`Thermal::worst_station_residual_k`].
+    pub fn worst_station_node(&self) -> usize {
+        self.worst_station_node
     }
 
     /// Dissipation τ γ̇ of the last sweep, `[node * layers + layer]`, W/m³.

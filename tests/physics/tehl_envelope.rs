@@ -159,12 +159,15 @@ fn direct_solver(overrides: &[&str], updates: usize) -> (Lubricant, LineSolver) 
 }
 
 /// Near the pitch point at 5809 r/min (u_e = 30.1 m/s, SR −0.03) one station of the energy
-/// equation sits at a near-fold of its shear heating. On 11 and on 21 layers it has no root:
-/// no step lowers its residual, it stays where it was and the field stops changing — that
-/// must be reported as a divergence ("a station without a root", with the station's
-/// residual), not taken for a solution (it was, with the heat budget off by under 1 %). With
-/// the default fallbacks the ladder of films reaches 41 layers, where it converges within
-/// the 60 updates of a first attempt with the heat budget closed to round-off.
+/// equation sits at a near-fold of its shear heating. On 11 layers it has no root: no step
+/// lowers its residual, it stays where it was and the field stops changing — that must be
+/// reported as a divergence ("a station without a root", with the station's residual), not
+/// taken for a solution (it was, with the heat budget off by under 1 %). On 21 layers it has
+/// one, which the station's own Newton iteration from its last temperatures did not find and
+/// the retry from its upstream neighbour's does (`station.rs`): the 21-layer film converges,
+/// within 1 % of the 41-layer one in h_c and k_oil and 2 % in ΔT_flash (measured +0.44 %,
+/// −0.56 %, +0.97 %). With the default fallbacks the ladder of films converges within the 60 updates of
+/// a first attempt with the heat budget closed to round-off.
 #[test]
 fn a_station_without_a_root_is_a_divergence_and_a_finer_film_solves_it() {
     let c = LineContact {
@@ -173,21 +176,43 @@ fn a_station_without_a_root_is_a_divergence_and_a_finer_film_solves_it() {
         u_e: 30.0976,
         u_s: -0.8399,
     };
-    for layers in ["tehl.film_layers=11", "tehl.film_layers=21"] {
-        let (lub, mut s) = direct_solver(&[layers], 200);
-        match s.solve(&c, &lub, true) {
-            Err(TehlError::ThermalDiverged {
-                reason,
-                station_residual_k,
-                change_k,
-                ..
-            }) => {
-                assert_eq!(reason, "a station without a root", "{layers}");
-                assert!(station_residual_k > 0.1 && change_k < 1e-3, "{layers}");
-            }
-            other => panic!("{layers}: expected a station without a root, got {other:?}"),
+    let (lub, mut s) = direct_solver(&["tehl.film_layers=11"], 200);
+    match s.solve(&c, &lub, true) {
+        Err(TehlError::ThermalDiverged {
+            reason,
+            station_residual_k,
+            change_k,
+            ..
+        }) => {
+            assert_eq!(reason, "a station without a root");
+            assert!(station_residual_k > 0.1 && change_k < 1e-3);
         }
+        other => panic!("11 layers: expected a station without a root, got {other:?}"),
     }
+    let (lub, mut s) = direct_solver(&["tehl.film_layers=21"], 200);
+    let f21 = s
+        .solve(&c, &lub, true)
+        .unwrap_or_else(|e| panic!("21 layers: {e}"));
+    let (lub, mut s) = direct_solver(&["tehl.film_layers=41"], 200);
+    let f41 = s
+        .solve(&c, &lub, true)
+        .unwrap_or_else(|e| panic!("41 layers: {e}"));
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    eprintln!(
+        "21 vs 41 layers: h_c {:+.3e}, k_oil {:+.3e}, dT {:+.3e}",
+        f21.h_c_m / f41.h_c_m - 1.0,
+        f21.k_oil_secant_n_per_m2 / f41.k_oil_secant_n_per_m2 - 1.0,
+        f21.dt_flash_k / f41.dt_flash_k - 1.0
+    );
+    assert!(rel(f21.h_c_m, f41.h_c_m) < 0.01, "{f21:?} {f41:?}");
+    assert!(
+        rel(f21.k_oil_secant_n_per_m2, f41.k_oil_secant_n_per_m2) < 0.01,
+        "{f21:?} {f41:?}"
+    );
+    assert!(
+        rel(f21.dt_flash_k, f41.dt_flash_k) < 0.02,
+        "{f21:?} {f41:?}"
+    );
     let (lub, mut s) = seed_solver(&[]);
     let f = s
         .solve(&c, &lub, true)

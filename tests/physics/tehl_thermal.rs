@@ -172,9 +172,10 @@ fn the_studys_operating_points() {
 
 /// The layer rule (`tehl/ladder.rs`): at 10 m/s, SR 0.5 (L_T = 2.7 ≥ `layer_rule_loading`) a
 /// cold thermal solve goes straight to the 21-layer film — the same solution as a solver
-/// built on 21 layers — and below the rule's loading (2.65 m/s) stays on 11; with the rule
-/// off the 10 m/s solve reaches 21 layers only through the failed 11-layer attempt (more
-/// temperature updates counted in all).
+/// built on 21 layers — and below the rule's loading (2.65 m/s) stays on 11. With the rule
+/// off the 10 m/s solve now converges on 11 layers (its stations without a root before are
+/// solved by the retry from the upstream neighbour, `station.rs`), 1.5 % from the 21-layer
+/// film in h_c (measured +1.0 %; against the 81-layer film the 21-layer one is +0.45 %).
 #[test]
 fn the_layer_rule_starts_on_the_film_the_loading_asks_for() {
     let lub = lubricant();
@@ -208,11 +209,51 @@ fn the_layer_rule_starts_on_the_film_the_loading_asks_for() {
     let u = unruled
         .solve(&c, &lub, true)
         .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(u.nodes[1], 21, "{u:?}");
+    assert_eq!(u.nodes[1], 11, "{u:?}");
+    eprintln!(
+        "11 vs 21 layers at 10 m/s: h_c {:+.3e}",
+        u.h_c_m / f.h_c_m - 1.0
+    );
     assert!(
-        (u.h_c_m / f.h_c_m - 1.0).abs() < 1e-4,
+        (u.h_c_m / f.h_c_m - 1.0).abs() < 0.015,
         "{} {}",
         u.h_c_m,
         f.h_c_m
     );
+}
+
+/// The cold thermal solve at 50 m/s, SR 0.5 at the seed load (L_T = 68, the rule's 41-layer
+/// film): since the station retry (`station.rs`) the direct attempt converges — no coarse
+/// grid, no continuation in speed (before: 70 updates, over the first attempt's 60, then the
+/// coarse grid) — within the layer rule's bands of the 81-layer film (docs/tehl-line.md,
+/// "Cost at high speed": measured −0.20 % h_c, −0.09 % ΔT_flash, +0.09 % traction, +0.12 %
+/// k_oil; held to 0.5 %).
+#[test]
+fn the_cold_solve_at_50_m_per_s_converges_directly_near_the_81_layer_film() {
+    let lub = lubricant();
+    let c = contact(50.0, 0.5);
+    let f = LineSolver::new(&TehlConfig::default())
+        .solve(&c, &lub, true)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((f.nodes[1], f.continuation_steps), (41, 0), "{f:?}");
+    assert!(f.thermal_updates <= 40, "{f:?}");
+    let fine = TehlConfig {
+        film_layers: 81,
+        fallback_film_layers: 0,
+        fallback_grid_nodes: 0,
+        continuation: false,
+        ..TehlConfig::default()
+    };
+    let r = LineSolver::new(&fine)
+        .solve(&c, &lub, true)
+        .unwrap_or_else(|e| panic!("81 layers: {e}"));
+    for (what, a, b) in [
+        ("h_c", f.h_c_m, r.h_c_m),
+        ("dT_flash", f.dt_flash_k, r.dt_flash_k),
+        ("traction", f.traction, r.traction),
+        ("k_oil", f.k_oil_secant_n_per_m2, r.k_oil_secant_n_per_m2),
+    ] {
+        assert!((a / b - 1.0).abs() < 5e-3, "{what}: {a} vs {b} (81 layers)");
+    }
+    assert!(f.heat.imbalance().abs() < 1e-3, "{:?}", f.heat);
 }
