@@ -14,7 +14,18 @@
 //! S_k = 0. Wall rows: T_0 − B q_1 − T0 − history = 0 with the heat flux into solid 1
 //! q_1 = φ[K(T_1 − T_0)/δz + S_0 δz/2] − C_0 (alike at z = h), B the Jaeger self coefficient.
 //! The Jacobian holds ∂S/∂T (through τ1 and g of the across-film flow at the held Poiseuille
-//! flux) and ∂F_i/∂T (through the velocity profile and the density), exactly.
+//! flux) and ∂F_i/∂T (through the velocity profile and the density), exactly. It is
+//! tridiagonal plus rank two (every layer's dissipation moves with τ1 and g), so a Newton
+//! step costs O(nz) (Woodbury, with iterative refinement) instead of a dense LU's O(nz³).
+//!
+//! A station whose Newton iteration from its own last temperatures ends above
+//! [`STATION_RETRY_K`] is solved once more from its upstream neighbour's temperatures, and
+//! the better end kept. Measured (531 N/mm, R 27.9 mm, SR 0.5, 41 layers, cold): at 50 m/s the
+//! station at x/a ≈ 0.4 stayed rootless for 40 temperature updates and the outer iteration
+//! took 70 (over the 60 of a first attempt: the coarse grid then reached it, 10.7 s); with the
+//! retry 24 updates, the same solution. Near x/a ≈ 0.1 at 30 m/s the step of the Woodbury
+//! solve (which differs from the dense LU's in round-off only) left a station in a local
+//! minimum of its merit; the retry recovers it there too.
 
 use super::dense::{lu_factor, lu_solve};
 use super::lubricant::Lubricant;
@@ -600,8 +611,8 @@ impl Thermal {
         let (v1, v2) = (dot(&self.sb[..nz], buf), dot(&self.sc[..nz], buf));
         let a1 = self.cap[0] * v1 + self.cap[1] * v2;
         let a2 = self.cap[2] * v1 + self.cap[3] * v2;
-        for k in 0..nz {
-            buf[k] -= a1 * self.wz1[k] + a2 * self.wz2[k];
+        for ((b, z1), z2) in buf[..nz].iter_mut().zip(&self.wz1).zip(&self.wz2) {
+            *b -= a1 * z1 + a2 * z2;
         }
     }
 
@@ -611,11 +622,11 @@ impl Thermal {
         let nz = self.layers;
         let x = &self.step;
         let (mut p1, mut p2, mut a1, mut a2) = (0.0, 0.0, 0.0, 0.0);
-        for m in 0..nz {
-            p1 += self.sb[m] * x[m];
-            p2 += self.sc[m] * x[m];
-            a1 += (self.sb[m] * x[m]).abs();
-            a2 += (self.sc[m] * x[m]).abs();
+        for ((b, c), xm) in self.sb[..nz].iter().zip(&self.sc).zip(x) {
+            p1 += b * xm;
+            p2 += c * xm;
+            a1 += (b * xm).abs();
+            a2 += (c * xm).abs();
         }
         let mut ok = true;
         for k in 0..nz {
