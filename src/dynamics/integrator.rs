@@ -229,10 +229,11 @@ mod tests {
         }
     }
 
-    /// One edge of a backlash, x″ = −(x − 1) for x > 1 and 0 below, from x = 0, x′ = 1 (the
-    /// DP5 test of the same name): with events each method ends an accepted step within 1e-8
-    /// past both kinks (t = 1 and 1 + π) and the state at t = 1.5 + π, (0.5, −1), is accurate
-    /// to 100·rtol; without events it is less accurate.
+    /// One edge of a backlash, x″ = −(x − 1) for x > 1 and 0 below, from x = 0, x′ = 1: free
+    /// flight to x = 1 at t = 1, half a sine until t = 1 + π, free flight back. With events each
+    /// method ends an accepted step within 1e-8 past both kinks (the depth is 1e-10 in x,
+    /// |x′| = 1 there, plus the retry's local error) and the state at t = 1.5 + π, (0.5, −1),
+    /// is accurate to 100·rtol; without events it is less accurate.
     #[test]
     fn events_land_just_past_the_kinks() {
         struct Edge;
@@ -277,9 +278,12 @@ mod tests {
         }
     }
 
-    /// The constructed graze of the DP5 test (x = 1 − δ + 0.1 (t − 1.5)², kink at x = 1):
-    /// both methods integrate the parabola exactly, so only the look-ahead cap lands a step
-    /// inside the dip; the first crossing must be located.
+    /// A constructed graze: x(t) = 1 − δ + 0.1 (t − 1.5)², x(0) = 1.225 − δ, with the kink at
+    /// x = 1 (switching x² − 1). Both methods integrate the parabola exactly, so the controller
+    /// grows the step tenfold each time: both ends of the step across t = 1.5 lie above 1 and
+    /// the end-of-step sign test alone steps over the dip (1.4684 < t < 1.5316 for δ = 1e-4).
+    /// The look-ahead cap must land a step inside the dip, so that its first crossing is
+    /// located.
     #[test]
     fn a_graze_inside_one_step_is_caught() {
         struct Graze;
