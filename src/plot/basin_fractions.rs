@@ -3,7 +3,9 @@
 //! one per Ω, one colour per attractor id (kept across Ω), the diverged, failed and unsettled
 //! initial conditions stacked on top in the basin map's colours.
 
-use super::{atomic_png, colour, draw_err, PlotError, FONT, LABEL_SIZE, TICK_SIZE, TITLE_SIZE};
+use super::{
+    atomic_png, colour, draw_err, draw_legend, PlotError, FONT, LABEL_SIZE, TICK_SIZE, TITLE_SIZE,
+};
 use crate::io::basins::BasinData;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -167,13 +169,6 @@ fn panel<DB: DrawingBackend>(
             .label(*name)
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 14, y + 6)], c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, TICK_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(&err)?;
+    draw_legend(&mut chart, &err)?;
     Ok(())
 }

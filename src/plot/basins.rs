@@ -3,8 +3,8 @@
 //! section points (p̄, p̄′) marked on its own panel beside, labelled with class and fraction.
 
 use super::{
-    atomic_png, colour, draw_err, range_with_margin, PlotError, FONT, LABEL_SIZE, TICK_SIZE,
-    TITLE_SIZE,
+    atomic_png, colour, draw_err, draw_legend, range_with_margin, PlotError, FONT, LABEL_SIZE,
+    TICK_SIZE, TITLE_SIZE,
 };
 use crate::basins::BasinMap;
 use plotters::coord::Shift;
@@ -151,13 +151,6 @@ fn section_panel<DB: DrawingBackend>(
                 .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 14, y + 6)], c.filled()));
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, TICK_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(&err)?;
+    draw_legend(&mut chart, &err)?;
     Ok(())
 }

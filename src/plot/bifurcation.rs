@@ -4,8 +4,8 @@
 //! a parameter grid, one such pair of panels per grid point.
 
 use super::{
-    atomic_png, colour, draw_err, range_with_margin, PlotError, FONT, LABEL_SIZE, TICK_SIZE,
-    TITLE_SIZE,
+    colour, draw_err, draw_legend, grid_png, range_with_margin, PlotError, FONT, LABEL_SIZE,
+    TICK_SIZE, TITLE_SIZE,
 };
 use crate::io::results::BifurcationData;
 use plotters::coord::Shift;
@@ -17,21 +17,13 @@ const CELL: (u32, u32) = (1400, 900);
 
 /// Draw the bifurcation figure of `data` into `path`.
 pub fn draw(data: &BifurcationData, path: &Path) -> Result<(), PlotError> {
-    let g = data.grid_labels.len().max(1);
-    let cols = ((g as f64).sqrt().ceil() as usize).clamp(1, 3);
-    let rows = g.div_ceil(cols);
-    let size = (CELL.0 * cols as u32, CELL.1 * rows as u32 + 50);
-    atomic_png(path, size, |root| {
-        let title = format!(
-            "{}: Poincaré points and largest Lyapunov exponent",
-            data.name
-        );
-        let root = root.titled(&title, (FONT, 28)).map_err(draw_err(path))?;
-        let cells = root.split_evenly((rows, cols));
-        for (gi, cell) in cells.iter().enumerate().take(g) {
-            draw_grid_point(data, gi, cell, path)?;
-        }
-        Ok(())
+    let title = format!(
+        "{}: Poincaré points and largest Lyapunov exponent",
+        data.name
+    );
+    let g = data.grid_labels.len();
+    grid_png(path, CELL, g, (&title, 28), |gi, cell| {
+        draw_grid_point(data, gi, cell, path)
     })
 }
 
@@ -120,14 +112,7 @@ fn poincare_panel<DB: DrawingBackend>(
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, TICK_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(&err)?;
+    draw_legend(&mut chart, &err)?;
     Ok(())
 }
 

@@ -4,8 +4,8 @@
 //! (grey) read from its `results.h5` (MODEL.md §10–11).
 
 use super::{
-    atomic_png, colour, draw_err, range_with_margin, PlotError, FONT, LABEL_SIZE, TICK_SIZE,
-    TITLE_SIZE,
+    atomic_png, colour, draw_err, draw_legend, range_with_margin, PlotError, FONT, LABEL_SIZE,
+    TICK_SIZE, TITLE_SIZE,
 };
 use crate::continuation::branch::{Branch, Kind};
 use crate::io::results::BifurcationData;
@@ -189,14 +189,7 @@ pub fn draw(
                 .label("sweep Poincaré points")
                 .legend(move |(x, y)| Circle::new((x + 10, y), 3, grey.filled()));
         }
-        chart
-            .configure_series_labels()
-            .label_font((FONT, TICK_SIZE))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(&err)?;
+        draw_legend(&mut chart, &err)?;
         Ok(())
     })
 }

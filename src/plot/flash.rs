@@ -4,8 +4,8 @@
 //! sweeps in two colours, with the pinion speed in r/min on a second Ω axis at the top.
 
 use super::{
-    atomic_png, colour, draw_err, range_with_margin, PlotError, FONT, LABEL_SIZE, TICK_SIZE,
-    TITLE_SIZE,
+    colour, draw_err, draw_legend, grid_png, range_with_margin, PlotError, FONT, LABEL_SIZE,
+    TICK_SIZE, TITLE_SIZE,
 };
 use crate::io::results::FlashData;
 use plotters::coord::Shift;
@@ -17,24 +17,17 @@ const CELL: (u32, u32) = (1300, 900);
 
 /// Draw the flash figure of `data` into `path`.
 pub fn draw(data: &FlashData, path: &Path) -> Result<(), PlotError> {
-    let g = data.grid_labels.len().max(1);
-    let cols = ((g as f64).sqrt().ceil() as usize).clamp(1, 3);
-    let rows = g.div_ceil(cols);
-    let size = (CELL.0 * cols as u32, CELL.1 * rows as u32 + 50);
-    atomic_png(path, size, |root| {
-        let title = format!(
-            "{}: dynamic load factor and flash temperature under the dynamic load",
-            data.name
-        );
-        let root = root.titled(&title, (FONT, 26)).map_err(draw_err(path))?;
-        for (gi, cell) in root.split_evenly((rows, cols)).iter().enumerate().take(g) {
-            let (top, bottom) = cell.split_vertically(cell.dim_in_pixel().1 / 2);
-            let label = data.grid_labels.get(gi).filter(|l| !l.is_empty());
-            let caption = label.cloned().unwrap_or_else(|| "load factor".into());
-            panel(data, gi, &top, &caption, Quantity::LoadFactor, path)?;
-            panel(data, gi, &bottom, "", Quantity::Flash, path)?;
-        }
-        Ok(())
+    let title = format!(
+        "{}: dynamic load factor and flash temperature under the dynamic load",
+        data.name
+    );
+    let g = data.grid_labels.len();
+    grid_png(path, CELL, g, (&title, 26), |gi, cell| {
+        let (top, bottom) = cell.split_vertically(cell.dim_in_pixel().1 / 2);
+        let label = data.grid_labels.get(gi).filter(|l| !l.is_empty());
+        let caption = label.cloned().unwrap_or_else(|| "load factor".into());
+        panel(data, gi, &top, &caption, Quantity::LoadFactor, path)?;
+        panel(data, gi, &bottom, "", Quantity::Flash, path)
     })
 }
 
@@ -146,13 +139,6 @@ fn panel<DB: DrawingBackend>(
                 });
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, TICK_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(&err)?;
+    draw_legend(&mut chart, &err)?;
     Ok(())
 }

@@ -111,6 +111,58 @@ where
     })
 }
 
+/// The legend of `chart`'s labelled series in its upper right corner, in every figure's style;
+/// drawing errors through `err`.
+pub fn draw_legend<'a, DB, CT, F>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    err: F,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+    F: Fn(DrawingAreaErrorKind<DB::ErrorType>) -> PlotError,
+{
+    chart
+        .configure_series_labels()
+        .label_font((FONT, TICK_SIZE))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)
+}
+
+/// One drawing area of a PNG.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// A figure of `g` equal cells of `cell` px, one per grid point, in up to three columns under
+/// `title` (font size `title_size`), each drawn by `draw_cell(index, cell)`; written as
+/// [`atomic_png`].
+pub fn grid_png<F>(
+    path: &Path,
+    cell: (u32, u32),
+    g: usize,
+    (title, title_size): (&str, u32),
+    mut draw_cell: F,
+) -> Result<(), PlotError>
+where
+    F: FnMut(usize, &Area) -> Result<(), PlotError>,
+{
+    let g = g.max(1);
+    let cols = ((g as f64).sqrt().ceil() as usize).clamp(1, 3);
+    let rows = g.div_ceil(cols);
+    let size = (cell.0 * cols as u32, cell.1 * rows as u32 + 50);
+    atomic_png(path, size, |root| {
+        let root = root
+            .titled(title, (FONT, title_size))
+            .map_err(draw_err(path))?;
+        for (gi, area) in root.split_evenly((rows, cols)).iter().enumerate().take(g) {
+            draw_cell(gi, area)?;
+        }
+        Ok(())
+    })
+}
+
 /// (min, max) of finite values with a relative margin; a flat series gets a unit margin.
 pub fn range_with_margin<'a>(values: impl IntoIterator<Item = &'a f64>, margin: f64) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -229,13 +281,6 @@ pub fn line_panel<DB: DrawingBackend>(
                 });
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, TICK_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(&err)?;
+    draw_legend(&mut chart, &err)?;
     Ok(())
 }

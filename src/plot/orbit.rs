@@ -4,7 +4,8 @@
 //! write p for p̄: the bundled font has no combining macron.)
 
 use super::{
-    atomic_png, draw_err, range_with_margin, PlotError, FONT, LABEL_SIZE, TICK_SIZE, TITLE_SIZE,
+    atomic_png, draw_err, draw_legend, range_with_margin, PlotError, FONT, LABEL_SIZE, TICK_SIZE,
+    TITLE_SIZE,
 };
 use crate::dynamics::{Orbit, Trace};
 use plotters::coord::Shift;
@@ -295,14 +296,7 @@ where
     X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
     Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
 {
-    chart
-        .configure_series_labels()
-        .label_font((FONT, TICK_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(draw_err(file))
+    draw_legend(chart, draw_err(file))
 }
 
 #[cfg(test)]

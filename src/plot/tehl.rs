@@ -2,7 +2,7 @@
 //! profile, film thickness, surface and peak film temperatures along x, and the temperature
 //! field T(x, z) across the film as a colour map with a colour bar (MODEL.md §5).
 
-use super::{atomic_png, colour, draw_err, line_panel, Axes, PlotError, Series, FONT};
+use super::{atomic_png, colour, draw_err, draw_legend, line_panel, Axes, PlotError, Series, FONT};
 use crate::tehl::{FilmProfiles, LineReport};
 use plotters::prelude::*;
 use std::path::Path;
@@ -153,14 +153,7 @@ fn film_panel<DB: DrawingBackend>(
         .map_err(&err)?
         .label(format!("h(x), shown up to {H_VIEW} h_c"))
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .label_font((FONT, super::TICK_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(&err)?;
+    draw_legend(&mut chart, &err)?;
     Ok(())
 }
 
