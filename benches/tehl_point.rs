@@ -28,7 +28,6 @@ fn point_solve(cr: &mut Criterion) {
     let eyring = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
     let mut fine = TehlConfig::default();
     fine.point.nodes = 257;
-    fine.point.levels = Some(5);
     let mut s257 = PointSolver::new(&fine);
     let mut s129 = PointSolver::new(&TehlConfig::default());
     let mut group = cr.benchmark_group("tehl_point");

@@ -16,6 +16,12 @@
 //! - `basins`: one Ω's basins of 41 × 41 initial conditions with early stopping against the
 //!   same starts each run to its end, one core: time, forcing periods per start, fractions.
 //! - `chain`: one TEHL chain (isothermal and thermal) of the seed operating point.
+//! - `point`: the issue's example point contact, isothermal on 257 × 257 and thermal on
+//!   129 × 129 × 11.
+//! - `point-grids`: the point-contact validation's circle and ellipse (k1.0-M100-L10,
+//!   k4.5-M100-L10, isothermal) on 129, 257 and 513 nodes, every other key at its default,
+//!   with the load step and without (`tehl.point.load_step`): cycles, work units, the best
+//!   of three wall times and its ratio to 129 nodes, h_c and h_min.
 //! - `plot`: drawing a bifurcation figure of 10⁶ Poincaré points (4000 Ω × 250 points).
 //! - `reference`: the reference problems' results (Lorenz, Ueda–Duffing, Floquet, Mathieu).
 
@@ -105,6 +111,11 @@ pub const SECTIONS: &[Section] = &[
         name: "point",
         about: "point-contact TEHL: isothermal 257 x 257, thermal 129 x 129 x 11",
         run: point,
+    },
+    Section {
+        name: "point-grids",
+        about: "point-contact TEHL on 129, 257, 513 nodes at the defaults (the validation's circle and ellipse, isothermal), with and without the load step",
+        run: point_grids,
     },
     Section {
         name: "scale",
@@ -930,7 +941,6 @@ fn point() -> anyhow::Result<()> {
     };
     let mut fine = TehlConfig::default();
     fine.point.nodes = 257;
-    fine.point.levels = Some(5);
     let runs = [
         ("isothermal, Newtonian, 257 x 257", fine, newtonian, false),
         (
@@ -953,6 +963,49 @@ fn point() -> anyhow::Result<()> {
             f.thermal_updates,
             if thermal { "< 20 s" } else { "< 3 s" }
         );
+    }
+    Ok(())
+}
+
+fn point_grids() -> anyhow::Result<()> {
+    use crate::config::TehlConfig;
+    use crate::tehl::reference::point_isothermal_cases;
+    use crate::tehl::{Lubricant, PointSolver};
+    const REPEATS: usize = 3;
+    let cases = point_isothermal_cases();
+    for name in ["k1.0-M100-L10", "k4.5-M100-L10"] {
+        let c = cases
+            .iter()
+            .find(|c| c.name == name)
+            .ok_or_else(|| anyhow!("no validation case {name}"))?;
+        let lub = Lubricant::new(&c.lubricant, &c.solids);
+        for load_step in [true, false] {
+            let mut coarse = None;
+            for nodes in [129, 257, 513] {
+                let mut cfg = TehlConfig::default();
+                cfg.point.nodes = nodes;
+                cfg.point.load_step = load_step;
+                let mut s = PointSolver::new(&cfg);
+                let mut best = f64::INFINITY;
+                let mut f = s.solve(&c.contact, &lub, false)?;
+                for _ in 0..REPEATS {
+                    let t = Instant::now();
+                    f = s.solve(&c.contact, &lub, false)?;
+                    best = best.min(t.elapsed().as_secs_f64());
+                }
+                let base = *coarse.get_or_insert(best);
+                println!(
+                    "point {name}, {nodes} nodes, load step {}: {} cycles, {:.0} work units, \
+                     {best:.3} s (best of {REPEATS}), {:.2}x 129 nodes, h_c {:.5} um, h_min {:.5} um",
+                    if load_step { "on " } else { "off" },
+                    f.cycles,
+                    f.work_units,
+                    best / base,
+                    f.h_c_m * 1e6,
+                    f.h_min_m * 1e6
+                );
+            }
+        }
     }
     Ok(())
 }

@@ -394,6 +394,11 @@ pub struct PointConfig {
     /// Relaxation factor of the rigid-body gap H00 on the load balance, per coarsest-grid
     /// sweep (default 0.05, dimensionless).
     pub load_relaxation: f64,
+    /// The load step on the finest grid after each cycle: the pressures scaled to carry F
+    /// exactly and H00 moved to keep the central film (default true; false: the load is
+    /// balanced by the coarsest grid's H00 alone, and the load residual then falls with the
+    /// cycle's slowest error, 0.85–0.9 per cycle; docs/tehl-point.md).
+    pub load_step: bool,
     /// Convergence: mean absolute Reynolds residual per cell, scaled by hx/H_ref (the
     /// relative mass-flux imbalance of a cell; default 2e-5, dimensionless).
     pub tolerance: f64,
@@ -428,6 +433,7 @@ impl Default for PointConfig {
             relax_jacobi: 0.4,
             switch_ratio: 1.0,
             load_relaxation: 0.05,
+            load_step: true,
             tolerance: 2.0e-5,
             tolerance_load: 5.0e-7,
             thermal_cycles: 4,

@@ -167,4 +167,25 @@ fn point_levels_follow_the_grid() {
         err.contains("tehl.point.levels") && err.contains("2–2"),
         "{err}"
     );
+    // every level count the grid cannot take names `levels`, the key set; a bad node count
+    // names `nodes` even with `levels` set
+    for (set, key) in [
+        ("levels = 0", "tehl.point.levels"),
+        ("levels = 1", "tehl.point.levels"),
+        ("levels = 6", "tehl.point.levels"),
+        ("levels = 11", "tehl.point.levels"),
+        ("nodes = 257\nlevels = 7", "tehl.point.levels"),
+        ("nodes = 100\nlevels = 3", "tehl.point.nodes"),
+        ("nodes = 2049", "tehl.point.nodes"),
+    ] {
+        let text = format!("name = \"x\"\n[tehl.point]\n{set}\n");
+        let err = SweepFile::from_toml_str(&text).unwrap_err().to_string();
+        assert!(err.contains(key), "{set}: {err}");
+        let other = if key.ends_with("levels") {
+            "tehl.point.nodes"
+        } else {
+            "tehl.point.levels"
+        };
+        assert!(!err.contains(other), "{set}: {err}");
+    }
 }

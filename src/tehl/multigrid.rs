@@ -27,6 +27,26 @@
 //! under-relaxed; P is projected onto P ≥ 0. H00 is relaxed on the load balance on the
 //! coarsest grid only; the FAS right-hand side of the load carries the finer grids' defect.
 //!
+//! The load step (`Multigrid::balance_load`, `tehl.point.load_step`): after each cycle on the
+//! finest grid the pressures are scaled to carry the load exactly and H00 moves so that the
+//! central film stays. Why (measured on the validation's circle and ellipse, 129 and 257
+//! nodes): once the residual is small, the error the cycles leave is an odd–even oscillation
+//! across y in the Hertz zone, near the outlet rim (±6e-6 p_H per node on the even and odd
+//! rows at 129 nodes, net −4e-8): smooth in x, it is almost invisible to the wedge term and to
+//! the deformation, so it falls only 0.85–0.9 per cycle whatever the smoother (ω, sweeps,
+//! switch ratio, symmetric line order and a two-grid cycle with an exact coarse solve all
+//! measured alike), and its net integral is the load defect — the line Gauss–Seidel sweeps
+//! remove about 5e-7 of the load per sweep in the outlet half of the contact and every
+//! coarse-grid correction puts it back. Balancing the load through H00 on the finest grid
+//! instead (H00 ← H00 + c (hx hy Σ P − g)/g, Venner & Lubrecht's single-grid update) changes
+//! nothing: the next coarse-grid problem's FAS right-hand side carries the shifted H00 and its
+//! correction takes the shift back (measured: after each cycle, c = −0.05 … 0.2, the same
+//! cycle counts; between the correction and the post-sweeps, c = 0.05 … 5, still 19 cycles
+//! for the ellipse at 257 nodes). The scaling is a smooth, Hertz-shaped change that moves the
+//! residual by about the defect (2e-4 after the first cycle, 1e-5–1e-4 after the next, against
+//! the tolerance 2e-5), so the solve stops on the Reynolds residual, 6–9 cycles at 129 nodes
+//! instead of 15–17, with h_c within 5e-4 of the fully converged one (1e-5–2e-4 at 257).
+//!
 //! Transfers: injection of P, full weighting of the residual (set to zero where P = 0 and the
 //! equation asks for negative pressure), bilinear interpolation of the coarse-grid correction
 //! and of the FMG start. Work units: relaxation sweeps weighted by the level's share of the
@@ -90,6 +110,10 @@ pub struct CycleRecord {
     pub residual: f64,
     /// Relative load residual (hx hy Σ P − g)/g.
     pub load_residual: f64,
+    /// Relative load defect s the finest grid's load step removed after this cycle (the
+    /// pressures scaled by 1 + s; 0 where none was taken: the start's cycles, a step over
+    /// the cap, `tehl.point.load_step = false`).
+    pub load_step: f64,
     /// Central film thickness H(0, 0)·a²/R_x relative to the reference (Nijenbanning) film.
     pub h_c_over_ref: f64,
     /// Work units spent so far (relaxation sweeps on the finest grid).
@@ -610,6 +634,25 @@ impl Multigrid {
         }
     }
 
+    /// The load step on the finest level `l`, after a cycle: P scaled by g/(hx hy Σ P), so
+    /// that the load balance holds exactly, and H00 moved by the change of the central
+    /// deformation (−s H_e(0, 0) for the scaling 1 + s), so that the central film stays (why:
+    /// the module docs). A step larger than `cap` (an iterate far from the solution) is not
+    /// taken. Returns s (0 when no step was taken).
+    pub fn balance_load(&mut self, l: usize, ph: &Physics, cap: f64) -> f64 {
+        let lv = &mut self.levels[l];
+        let s = lv.g / lv.load() - 1.0;
+        if !(s.is_finite() && s.abs() <= cap) {
+            return 0.0;
+        }
+        let deformation = central_value(lv, ph, &lv.hd);
+        for v in &mut lv.p {
+            *v *= 1.0 + s;
+        }
+        lv.h00 -= s * deformation;
+        s
+    }
+
     /// One FAS V-cycle on level `l`.
     pub fn v_cycle(&mut self, l: usize, lub: &Lubricant, ph: &Physics) {
         if l == self.first {
@@ -708,7 +751,7 @@ impl Multigrid {
         for _ in 0..4 {
             self.v_cycle(first, lub, ph);
         }
-        self.record(first, lub, ph);
+        self.record(first, lub, ph, 0.0);
         for l in first + 1..=top {
             let (lo, hi) = self.levels.split_at_mut(l);
             let (c, f) = (&lo[l - 1], &mut hi[0]);
@@ -720,7 +763,7 @@ impl Multigrid {
             }
             for _ in 0..self.cfg.fmg_cycles {
                 self.v_cycle(l, lub, ph);
-                self.record(l, lub, ph);
+                self.record(l, lub, ph, 0.0);
             }
             // the coarser levels are FAS work space from here on
             self.levels[l - 1].f.fill(0.0);
@@ -728,9 +771,19 @@ impl Multigrid {
         }
     }
 
-    /// Level `l`'s residual, load residual and central film; appends a record.
-    pub fn record(&mut self, l: usize, lub: &Lubricant, ph: &Physics) -> CycleRecord {
-        let rec = self.measure(l, lub, ph);
+    /// Level `l`'s residual, load residual and central film, with the load step `load_step`
+    /// taken after the cycle; appends a record.
+    pub fn record(
+        &mut self,
+        l: usize,
+        lub: &Lubricant,
+        ph: &Physics,
+        load_step: f64,
+    ) -> CycleRecord {
+        let rec = CycleRecord {
+            load_step,
+            ..self.measure(l, lub, ph)
+        };
         if self.history.len() < self.history.capacity() {
             self.history.push(rec);
         }
@@ -750,6 +803,7 @@ impl Multigrid {
             nodes: lv.nx,
             residual: r,
             load_residual: (lv.load() - lv.g) / lv.g,
+            load_step: 0.0,
             h_c_over_ref: h_c / ph.h_ref,
             work_units: self.work_units,
         }

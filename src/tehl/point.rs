@@ -44,6 +44,12 @@ use super::thermal::{HeatBudget, NodeState, SweepContact, SweepFields, SweepInpu
 use crate::config::{Rheology, TehlConfig};
 use serde::Serialize;
 
+/// Largest relative load defect the finest grid's load step removes
+/// (`Multigrid::balance_load`): the defect after the first cycle is 1e-4–2e-4 on the
+/// validation's circle and ellipse, less after the next (docs/tehl-point.md); a larger one is an
+/// iterate far from the solution, where a Hertz-shaped step is no estimate of the error.
+const LOAD_STEP_CAP: f64 = 1.0e-3;
+
 /// Why a point-contact solve failed. Never a panic.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PointError {
@@ -422,7 +428,12 @@ impl PointSolver {
                 break;
             }
             self.mg.v_cycle(top, lub, &self.ph);
-            rec = self.mg.record(top, lub, &self.ph);
+            let step = if self.cfg.point.load_step {
+                self.mg.balance_load(top, &self.ph, LOAD_STEP_CAP)
+            } else {
+                0.0
+            };
+            rec = self.mg.record(top, lub, &self.ph, step);
             self.cycles += 1;
         }
         if self.is_converged(&rec) {

@@ -258,13 +258,19 @@ impl fmt::Display for PointReport {
         )?;
         writeln!(
             f,
-            "  history       level nodes  residual   load       h_c/h_ref  work units"
+            "  history       level nodes  residual   load       load step  h_c/h_ref  work units"
         )?;
         for r in &self.history {
             writeln!(
                 f,
-                "                {:>5} {:>5}  {:.3e}  {:+.2e}  {:.5}    {:.1}",
-                r.level, r.nodes, r.residual, r.load_residual, r.h_c_over_ref, r.work_units
+                "                {:>5} {:>5}  {:.3e}  {:+.2e}  {:+.2e}  {:.5}    {:.1}",
+                r.level,
+                r.nodes,
+                r.residual,
+                r.load_residual,
+                r.load_step,
+                r.h_c_over_ref,
+                r.work_units
             )?;
         }
         Ok(())

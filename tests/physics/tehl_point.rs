@@ -12,9 +12,9 @@ use crate::common::*;
 use gearsweep::config::{LubricantConfig, Rheology, SolidsConfig, TehlConfig};
 use gearsweep::tehl::reference::{
     hamrock_dowson, nijenbanning, point_groups, point_heavy_case, point_isothermal_cases,
-    study_point_cases, POINT_HERTZ_TOL,
+    study_point_cases, PointCase, POINT_HERTZ_TOL,
 };
-use gearsweep::tehl::{LineSolver, Lubricant, PointContact, PointSolver};
+use gearsweep::tehl::{LineSolver, Lubricant, PointContact, PointSolution, PointSolver};
 
 fn small_grid() -> TehlConfig {
     let mut cfg = TehlConfig::default();
@@ -63,6 +63,155 @@ fn isothermal_grid_matches_hamrock_dowson_or_nijenbanning() {
         );
         let load = f.load_integral_n / c.contact.load_n - 1.0;
         assert!(load.abs() <= 1e-6, "{}: load integral {load:e}", c.name);
+    }
+}
+
+/// The circle and the ellipse of the validation grid at which docs/tehl-point.md reports the
+/// grid convergence (k = 1 and 4.5, M = 100, L = 10).
+fn grid_convergence_cases() -> Vec<PointCase> {
+    let cases = point_isothermal_cases();
+    ["k1.0-M100-L10", "k4.5-M100-L10"]
+        .iter()
+        .map(|n| cases.iter().find(|c| c.name == *n).unwrap().clone())
+        .collect()
+}
+
+/// Issue 24, point contact at any grid: on each grid of `nodes` (three, each twice the
+/// previous) the circle and the ellipse converge with the default settings (only
+/// `tehl.point.nodes` set), to the load tolerance, in no more work units than the next
+/// coarser grid (the full-multigrid start brings a finer grid nearer its solution; the
+/// deterministic stand-in for "at most about 3× the coarser grid's wall time", a work unit
+/// costing about 4× on the finer grid). h_c and h_min hold the Hamrock–Dowson / Nijenbanning
+/// bands of the 129-node validation from 129 nodes on, and the grids converge at second order: the ratio of
+/// successive differences of h_c is within 3–5 (4 for second order; measured 3.85–3.99),
+/// that of h_min within 2.5–7 (the minimum is a node value whose location moves with the
+/// grid; measured 3.3–5.2), and the finest grid agrees with the middle one within
+/// 5 % × (129/middle)² in h_c and h_min (at 129 nodes the circle's h_c is 3.9 % below the
+/// grid limit, so 257 nodes lie 3/4 of that above it; measured 257 vs 129: +3.0 % and +1.4 %
+/// in h_c, +2.1 % and +1.2 % in h_min; 513 vs 257: +0.76 %, +0.35 %, +0.40 %, +0.37 %).
+fn check_grid_convergence(nodes: [usize; 3]) {
+    for c in grid_convergence_cases() {
+        let lub = Lubricant::new(&c.lubricant, &c.solids);
+        let gr = point_groups(
+            c.contact.load_n,
+            c.contact.rx_m,
+            c.contact.u_e,
+            lub.eta0_pa_s,
+            lub.alpha_star(),
+            lub.e_reduced_pa,
+        );
+        let (hd_min, hd_c) = hamrock_dowson(&gr, c.contact.rx_m, c.contact.ry_m);
+        let nij = nijenbanning(&gr, c.contact.rx_m, c.contact.ry_m);
+        let mut got = Vec::new();
+        for n in nodes {
+            let mut cfg = TehlConfig::default();
+            cfg.point.nodes = n;
+            let tol_load = cfg.point.tolerance_load;
+            let f = PointSolver::new(&cfg)
+                .solve(&c.contact, &lub, false)
+                .unwrap_or_else(|e| panic!("{} on {n} nodes: {e}", c.name));
+            println!(
+                "{} {n} nodes: {} cycles, {:.1} work units, h_c {:.5} μm, h_min {:.5} μm",
+                c.name,
+                f.cycles,
+                f.work_units,
+                f.h_c_m * 1e6,
+                f.h_min_m * 1e6
+            );
+            assert!(f.residual_load.abs() < tol_load, "{}: {f:?}", c.name);
+            got.push(f);
+            if n < 129 {
+                continue; // 65 nodes are 12 % below the grid limit (circle): not the bands' grid
+            }
+            assert!(
+                hd_c.holds(f.h_c_m) || nij.holds(f.h_c_m),
+                "{} on {n} nodes: h_c vs Hamrock–Dowson {:+.3}, Nijenbanning {:+.3}",
+                c.name,
+                hd_c.rel_err(f.h_c_m),
+                nij.rel_err(f.h_c_m)
+            );
+            assert!(
+                hd_min.holds(f.h_min_m),
+                "{} on {n} nodes: h_min vs Hamrock–Dowson {:+.3}",
+                c.name,
+                hd_min.rel_err(f.h_min_m)
+            );
+        }
+        for w in got.windows(2) {
+            assert!(
+                w[1].work_units <= w[0].work_units,
+                "{}: {} work units on {} nodes, {} on {}",
+                c.name,
+                w[1].work_units,
+                w[1].nodes[0],
+                w[0].work_units,
+                w[0].nodes[0]
+            );
+        }
+        let tol = 0.05 * (129.0 / nodes[1] as f64).powi(2);
+        let film = |f: &PointSolution| [f.h_c_m, f.h_min_m];
+        let (a, b, d) = (film(&got[0]), film(&got[1]), film(&got[2]));
+        for (k, (what, lo, hi)) in [("h_c", 3.0, 5.0), ("h_min", 2.5, 7.0)].iter().enumerate() {
+            let ratio = (b[k] - a[k]) / (d[k] - b[k]);
+            assert!(
+                ratio >= *lo && ratio <= *hi,
+                "{}: {what} on {nodes:?} nodes {:?}: ratio of differences {ratio:.2}",
+                c.name,
+                [a[k], b[k], d[k]]
+            );
+            let dev = d[k] / b[k] - 1.0;
+            assert!(
+                dev.abs() <= tol,
+                "{}: {what} {} vs {} nodes {dev:+.4} (tolerance {tol})",
+                c.name,
+                nodes[2],
+                nodes[1]
+            );
+        }
+    }
+}
+
+/// 65, 129 and 257 nodes (the fast tier's share; about 2 s).
+#[test]
+fn fine_grids_converge_with_the_defaults() {
+    check_grid_convergence([65, 129, 257]);
+}
+
+/// 129, 257 and 513 nodes (about 7 s).
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn finest_grids_converge_with_the_defaults() {
+    check_grid_convergence([129, 257, 513]);
+}
+
+/// The load step (`tehl.point.load_step`) changes the iteration, not the solution: without
+/// it the circle and the ellipse converge to the same film within 1e-3 (the two stop at
+/// different algebraic errors, both far below the 65-node grid's discretisation error of
+/// 5–15 %), and with it the load balance holds to rounding.
+#[test]
+fn the_load_step_changes_the_iteration_not_the_film() {
+    for c in grid_convergence_cases() {
+        let lub = Lubricant::new(&c.lubricant, &c.solids);
+        let mut cfg = small_grid();
+        let with = PointSolver::new(&cfg)
+            .solve(&c.contact, &lub, false)
+            .unwrap();
+        cfg.point.load_step = false;
+        let without = PointSolver::new(&cfg)
+            .solve(&c.contact, &lub, false)
+            .unwrap();
+        for (what, a, b) in [
+            ("h_c", with.h_c_m, without.h_c_m),
+            ("h_min", with.h_min_m, without.h_min_m),
+        ] {
+            assert!(
+                (a / b - 1.0).abs() < 1e-3,
+                "{}: {what} {a:e} vs {b:e}",
+                c.name
+            );
+        }
+        assert!(with.residual_load.abs() < 1e-12, "{with:?}");
+        assert!(without.residual_load.abs() < cfg.point.tolerance_load);
     }
 }
 
