@@ -186,11 +186,19 @@ impl Lubricant {
     /// and temperature `t`: Roelands ln k (1 + c p)^Z S0 θ^(−S0)/(T − T∞), Barus β.
     #[inline]
     pub fn thinning_per_k(&self, pf: f64, t: f64) -> f64 {
+        self.thinning_from_factor(pf, t, self.temperature_factor(t))
+    }
+
+    /// [`Lubricant::thinning_per_k`] with the temperature factor `tf` =
+    /// [`Lubricant::temperature_factor`] of `t` already at hand (the same value, without its
+    /// logarithm and exponential).
+    #[inline]
+    pub fn thinning_from_factor(&self, pf: f64, t: f64, tf: f64) -> f64 {
         if self.viscosity == ViscosityLaw::Barus {
             return self.beta_per_k;
         }
         let dt = (t - self.t_inf_k).max(THETA_FLOOR * (self.t0_k - self.t_inf_k));
-        self.ln_k * pf * self.s0 * self.temperature_factor(t) / dt
+        self.ln_k * pf * self.s0 * tf / dt
     }
 
     /// Viscosity η(p, T), Pa s.

@@ -114,6 +114,8 @@ pub struct Column {
     zeta: Vec<f64>,
     w: Vec<f64>,
     inv_eta: Vec<f64>,
+    /// The viscosity law's temperature factor of each layer ([`Lubricant::temperature_factor`]).
+    temp_factor: Vec<f64>,
     lneta_p: Vec<f64>,
     rho: Vec<f64>,
     rho_p: f64,
@@ -165,6 +167,7 @@ impl Column {
             zeta,
             w,
             inv_eta: z(),
+            temp_factor: z(),
             lneta_p: z(),
             rho: z(),
             rho_p: 0.0,
@@ -199,7 +202,9 @@ impl Column {
         let pf = lub.pressure_factor(p);
         let (dens, dens_p) = lub.density_pressure_part(p);
         for (k, &tk) in t.iter().enumerate().take(self.n) {
-            let (l, lp) = lub.ln_eta_ratio(pf, lub.temperature_factor(tk));
+            let tf = lub.temperature_factor(tk);
+            let (l, lp) = lub.ln_eta_ratio(pf, tf);
+            self.temp_factor[k] = tf;
             self.inv_eta[k] = (-l).exp() / lub.eta0_pa_s;
             self.lneta_p[k] = lp;
             self.rho[k] = lub.rho0 * (1.0 + dens - lub.expansion_per_k * (tk - lub.t0_k));
@@ -216,10 +221,12 @@ impl Column {
 
     /// Properties at pressure `p` (Pa) and one temperature `t` (K) across the film.
     pub fn set_uniform(&mut self, lub: &Lubricant, p: f64, t: f64) {
-        let (l, lp) = lub.ln_eta_ratio(lub.pressure_factor(p), lub.temperature_factor(t));
+        let tf = lub.temperature_factor(t);
+        let (l, lp) = lub.ln_eta_ratio(lub.pressure_factor(p), tf);
         let inv = (-l).exp() / lub.eta0_pa_s;
         let rho = lub.rho(p, t);
         for k in 0..self.n {
+            self.temp_factor[k] = tf;
             self.inv_eta[k] = inv;
             self.lneta_p[k] = lp;
             self.rho[k] = rho;
@@ -456,6 +463,12 @@ impl Column {
     /// 1/η at layer k, 1/(Pa s).
     pub fn inv_viscosity(&self, k: usize) -> f64 {
         self.inv_eta[k]
+    }
+
+    /// The viscosity law's temperature factor at layer k (of the last
+    /// [`Column::set_properties`]), for [`Lubricant::thinning_from_factor`].
+    pub fn temperature_factor(&self, k: usize) -> f64 {
+        self.temp_factor[k]
     }
 
     /// Flux weight W_k of layer k: q = h u1 ∫ρ dζ + h² Σ W_k γ̇_k, kg/m³.

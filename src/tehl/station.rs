@@ -406,14 +406,14 @@ impl Thermal {
                 cum += 0.5 * dz * (c.inv_viscosity(k - 1) + c.inv_viscosity(k));
             }
             let (w, ie) = (c.weight(k), c.inv_viscosity(k));
-            let thin = lub.thinning_per_k(pf, self.theta[k]);
+            let thin = lub.thinning_from_factor(pf, self.theta[k], c.temperature_factor(k));
             let u0 = inp.u1 + du * cum / se;
             self.dm[k] = du * thin * ie * (c.flux_weight(k) - w * sw / se) / se
                 - lub.rho0 * lub.expansion_per_k * w * u0;
         }
         for k in 0..nz {
             let (tau, gam) = (c.tau(k), c.shear_rate(k));
-            let gd = gam * lub.thinning_per_k(pf, self.theta[k]);
+            let gd = gam * lub.thinning_from_factor(pf, self.theta[k], c.temperature_factor(k));
             self.sd[k] = tau * gam;
             self.sdiag[k] = tau * gd;
             self.sa[k] = gam + tau * c.shear_tangent(k);
