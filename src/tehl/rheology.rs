@@ -72,6 +72,22 @@ fn limit_factor(r: f64) -> (f64, f64) {
     }
 }
 
+/// Below this |a| the shear rate's sinh a is taken from libm: (e^a − e^−a)/2 loses
+/// log2(1/|a|) bits to cancellation, at most two here.
+const SINH_CANCEL: f64 = 0.25;
+
+/// (sinh a, cosh a) from `e` = e^a (to round-off, as the product of two exponentials the
+/// solve already has): (e − 1/e)/2 and (e + 1/e)/2, one division instead of two libm calls;
+/// for |a| < [`SINH_CANCEL`], or a non-finite `e`, libm's sinh and cosh of `a`.
+#[inline]
+fn sinh_cosh_from_exp(a: f64, e: f64) -> (f64, f64) {
+    if a.abs() < SINH_CANCEL || !(e.is_finite() && e > 0.0) {
+        return (a.sinh(), a.cosh());
+    }
+    let inv = 1.0 / e;
+    (0.5 * (e - inv), 0.5 * (e + inv))
+}
+
 /// Shear law with its parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Law {
@@ -362,21 +378,27 @@ impl Column {
         }
     }
 
+    /// The closed-form wall condition (module doc), then the rates. One exponential per
+    /// layer: e^(ζ_k b) of the sums E± is kept in `gam` and times e^t gives e^(τ_k/τ0), of
+    /// which sinh and cosh are (e ∓ 1/e)/2 ([`sinh_cosh_from_exp`]).
     fn solve_eyring(&mut self, tau0: f64) {
         let b = (self.h * self.g / tau0).clamp(-B_MAX, B_MAX);
         let (mut ep, mut em) = (0.0, 0.0);
         for k in 0..self.n {
             let e = (self.zeta[k] * b).exp();
+            self.gam[k] = e;
             ep += self.w[k] * self.inv_eta[k] * e;
             em += self.w[k] * self.inv_eta[k] / e;
         }
         let d = self.du / (self.h * tau0);
         let t = (d / (ep * em).sqrt()).asinh() - 0.5 * (ep / em).ln();
         self.tau1 = tau0 * t;
+        let et = t.exp();
         for k in 0..self.n {
             let a = t + self.zeta[k] * b;
-            self.gam[k] = tau0 * self.inv_eta[k] * a.sinh();
-            self.dgam[k] = self.inv_eta[k] * a.cosh();
+            let (s, c) = sinh_cosh_from_exp(a, et * self.gam[k]);
+            self.gam[k] = tau0 * self.inv_eta[k] * s;
+            self.dgam[k] = self.inv_eta[k] * c;
         }
     }
 
@@ -861,5 +883,37 @@ mod tests {
         let tau_ratio = c.tau1().abs() / 5e6;
         assert!(tau_ratio > 10.0);
         assert!((ratio / tau_ratio - 1.0).abs() < 0.1, "{ratio} {tau_ratio}");
+    }
+
+    /// The rates from one exponential per layer agree with libm's sinh and cosh of
+    /// τ_k/τ0 to round-off, over wall stresses and gradients from Couette to Poiseuille.
+    #[test]
+    fn eyring_rates_from_one_exponential_are_libm_to_round_off() {
+        let tau0 = 5e6;
+        for n in [11usize, 41] {
+            let t: Vec<f64> = (0..n)
+                .map(|k| 310.0 + 200.0 * (3.0 * k as f64 / n as f64).sin())
+                .collect();
+            for &p in &[1e7, 8e8, 1.2e9] {
+                for &g in &[-1e14, -3e12, 0.0, 1e11, 2e14] {
+                    for &h in &[0.5e-6, 4e-6] {
+                        let mut c = Column::new(n);
+                        c.set_properties(&lub(), p, &t);
+                        c.solve(Law::Eyring { tau0 }, h, g, 30.0, 20.0);
+                        for k in 0..n {
+                            let a = c.tau(k) / tau0;
+                            let ie = c.inv_viscosity(k);
+                            // a itself (t + ζ b against τ_k/τ0) differs by a few ulps of
+                            // max(|t|, |b|): relative (1 + |a| + |b|/|a|) ε
+                            let b = (h * g / tau0).abs();
+                            let tol = 1e-15 * (1.0 + a.abs() + (1.0 + b) / a.abs());
+                            let rs = (c.shear_rate(k) / (tau0 * ie * a.sinh()) - 1.0).abs();
+                            let rc = (c.shear_tangent(k) / (ie * a.cosh()) - 1.0).abs();
+                            assert!(rs < tol && rc < tol, "{n} {p} {g} {h} {k}: {rs} {rc}");
+                        }
+                    }
+                }
+            }
+        }
     }
 }
