@@ -97,14 +97,8 @@ pub fn reduce(
         }
         w.add(u, plan.units[u].branch, &chunk)?;
     }
-    if !skipped.is_empty() && !opts.partial {
-        return Err(SweepError::Incomplete {
-            dir: dir.root.display().to_string(),
-            missing: skipped.len(),
-            total: plan.units.len(),
-            first: skipped.iter().take(8).map(|s| s.0).collect(),
-            reasons: reasons(&skipped),
-        });
+    if !opts.partial {
+        complete(dir, plan, &skipped)?;
     }
     let merged = w.finish()?;
     Ok(ReduceSummary {
@@ -122,6 +116,25 @@ fn readable_whole(path: &std::path::Path) -> Result<(), crate::io::IoError> {
         crate::io::verify::verify_h5(path)?;
     }
     Ok(())
+}
+
+/// Ok when no unit was skipped, else the `Incomplete` error naming the first skipped units
+/// and why (a reduce without `--partial`).
+pub fn complete(
+    dir: &ResultsDir,
+    plan: &Plan,
+    skipped: &[(usize, String)],
+) -> Result<(), SweepError> {
+    if skipped.is_empty() {
+        return Ok(());
+    }
+    Err(SweepError::Incomplete {
+        dir: dir.root.display().to_string(),
+        missing: skipped.len(),
+        total: plan.units.len(),
+        first: skipped.iter().take(8).map(|s| s.0).collect(),
+        reasons: reasons(skipped),
+    })
 }
 
 /// The first few reasons, one per line, for messages.

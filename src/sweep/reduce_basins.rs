@@ -7,7 +7,7 @@
 
 use super::dir::ResultsDir;
 use super::plan::Plan;
-use super::reduce::{header, reasons, ReduceSummary};
+use super::reduce::{complete, header, ReduceSummary};
 use super::SweepError;
 use crate::basins::{continue_ids, merge_blocks, BasinMap, Starts};
 use crate::config::BasinsConfig;
@@ -66,14 +66,8 @@ pub(super) fn reduce_basins(
         }
         w.add_basin_unit(u, &chunk);
     }
-    if !skipped.is_empty() && !partial {
-        return Err(SweepError::Incomplete {
-            dir: dir.root.display().to_string(),
-            missing: skipped.len(),
-            total: plan.units.len(),
-            first: skipped.iter().take(8).map(|s| s.0).collect(),
-            reasons: reasons(&skipped),
-        });
+    if !partial {
+        complete(dir, plan, &skipped)?;
     }
     w.set_basins(basin_results(plan, blocks));
     let merged = w.finish()?;
