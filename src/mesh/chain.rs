@@ -491,19 +491,32 @@ fn checked_table(
         tehl = rule_film(&tehl, model, g, c.max_film_layers);
     }
     let mut per_side = c.table_nodes_per_side;
+    // the last table that failed its check alone, on the film of this attempt: its nodes
+    // are nodes of the refined table too (measured: 42 of the 134 solves at 10 166 r/min)
+    let mut coarser: Option<FilmTable> = None;
     loop {
         let mut solver = LineSolver::new(&tehl);
+        let film = solver.layers();
+        let reuse = coarser.take().filter(|t| t.film_layers == film);
+        let nodes = (w_lo, w_hi, c.table_load_nodes);
         let outcome = FilmTable::build(
             model,
             &mut solver,
             g.s_pitch(),
             per_side,
-            (w_lo, w_hi, c.table_load_nodes),
+            nodes,
+            reuse.as_ref(),
         )
         .map_err(ChainError::from)
         .and_then(|table| {
             let tol = c.table_tolerance;
-            check_table(model, &table, &mut solver, g, (w_lo, w_hi), tol).map(|ch| (table, ch))
+            match check_table(model, &table, &mut solver, g, (w_lo, w_hi), tol) {
+                Ok(ch) => Ok((table, ch)),
+                Err(e) => {
+                    coarser = Some(table);
+                    Err(e)
+                }
+            }
         });
         let e = match outcome {
             Ok((table, check)) => {
@@ -521,6 +534,7 @@ fn checked_table(
         let finer = finer_film(used, c.max_film_layers).filter(|_| model.thermal && refinable(&e));
         if let Some(layers) = finer {
             tehl = on_film(&tehl, layers, c.max_film_layers);
+            coarser = None;
         } else if tolerance && per_side < c.max_table_nodes_per_side {
             per_side = (2 * per_side - 1).min(c.max_table_nodes_per_side);
         } else {

@@ -101,6 +101,26 @@ pub fn coefficients_at_omega(
         .into_owned())
 }
 
+/// `f` of each job, run in parallel in descending order of `cost` (each thread takes the
+/// next job when it is free: the longest first, so that no long job starts last and runs
+/// alone — measured, `scripts/chain-over-omega.sh` in input order ended on the two fastest
+/// thermal chains side by side); the results in the order of `jobs`.
+fn longest_first<J: Sync, R: Send>(
+    jobs: &[J],
+    cost: impl Fn(&J) -> f64,
+    f: impl Fn(&J) -> R + Sync,
+) -> Vec<R> {
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by(|&a, &b| cost(&jobs[b]).total_cmp(&cost(&jobs[a])));
+    let mut done: Vec<(usize, R)> = order
+        .into_iter()
+        .par_bridge()
+        .map(|i| (i, f(&jobs[i])))
+        .collect();
+    done.sort_by_key(|&(i, _)| i);
+    done.into_iter().map(|(_, r)| r).collect()
+}
+
 impl SpeedCoefficients {
     /// Run the chain at `chain.speed_nodes` speeds over Ω ∈ [omega_lo, omega_hi] (cached in
     /// `cache_dir` when given).
@@ -114,17 +134,19 @@ impl SpeedCoefficients {
         let lo = rpm_at(omega_lo, base.omega_n_rad_per_s, z1);
         let hi = rpm_at(omega_hi, base.omega_n_rad_per_s, z1);
         let rpm = Chebyshev::new(lo, hi, sweep.chain.speed_nodes);
-        // the speeds are independent chains: in parallel (the order of the result is kept)
-        let nodes = rpm
-            .nodes
-            .par_iter()
-            .map(|&n| {
+        // the speeds are independent chains: in parallel, fastest (costliest) first
+        let nodes = longest_first(
+            &rpm.nodes,
+            |&n| n,
+            |&n| {
                 let mut at = sweep.clone();
                 at.operating.speed_rpm = n;
                 let (chain, _) = chain_cached(cache_dir, &at, sweep.chain.variant)?;
                 Coefficients::from_chain(&at, &chain)
-            })
-            .collect::<Result<Vec<_>, CoefficientsError>>()?;
+            },
+        )
+        .into_iter()
+        .collect::<Result<Vec<_>, CoefficientsError>>()?;
         Ok(SpeedCoefficients {
             rpm,
             nodes,
@@ -218,26 +240,32 @@ pub fn over_omega(
         .iter()
         .flat_map(|&o| variants.iter().map(move |&v| (o, v)))
         .collect();
-    Ok(jobs
-        .par_iter()
-        .map(|&(omega, variant)| {
-            let mut at = sweep.clone();
-            at.operating.speed_rpm = rpm_at(omega, base.omega_n_rad_per_s, z1);
-            omega_row(&at, cache_dir, omega, variant).unwrap_or_else(|e| OmegaRow {
-                omega,
-                speed_rpm: at.operating.speed_rpm,
-                variant,
-                kbar_mean: f64::NAN,
-                dt_flash_max_k: f64::NAN,
-                gbar_amplitude: f64::NAN,
-                table_solves: 0,
-                film_layers: 0,
-                nodes_per_side: 0,
-                cached: false,
-                error: Some(e.to_string()),
-            })
+    // cost: the thermal chain above the isothermal one above none, then by speed
+    let cost = |&(omega, variant): &(f64, Variant)| {
+        let film = match variant {
+            Variant::NoFlash => 0.0,
+            Variant::Isothermal => 1.0,
+            Variant::Thermal => 2.0,
+        };
+        film * 1e3 + omega
+    };
+    Ok(longest_first(&jobs, cost, |&(omega, variant)| {
+        let mut at = sweep.clone();
+        at.operating.speed_rpm = rpm_at(omega, base.omega_n_rad_per_s, z1);
+        omega_row(&at, cache_dir, omega, variant).unwrap_or_else(|e| OmegaRow {
+            omega,
+            speed_rpm: at.operating.speed_rpm,
+            variant,
+            kbar_mean: f64::NAN,
+            dt_flash_max_k: f64::NAN,
+            gbar_amplitude: f64::NAN,
+            table_solves: 0,
+            film_layers: 0,
+            nodes_per_side: 0,
+            cached: false,
+            error: Some(e.to_string()),
         })
-        .collect())
+    }))
 }
 
 /// The row of one Ω and variant, the chain run at `at`'s speed.

@@ -197,14 +197,20 @@ impl FilmTable {
     /// table (and the checks against it) is one discretisation: interpolating across a change
     /// of discretisation measured up to 9 % error in ΔT. If a node fails on the finer film
     /// alone, the first table is kept (the check against `chain.table_tolerance` then decides).
+    ///
+    /// `reuse`: a table of the same film and loads whose nodes this one shares (Lobatto
+    /// nodes nest: 2n − 1 per side hold the n of the table before) — its values are taken
+    /// there instead of solved again.
     pub fn build(
         model: &FilmModel,
         solver: &mut LineSolver,
         s_pitch: f64,
         per_side: usize,
         loads: (f64, f64, usize),
+        reuse: Option<&FilmTable>,
     ) -> Result<FilmTable, TableError> {
-        let (table, layers) = Self::solve_nodes(model, solver, s_pitch, per_side, loads)?;
+        let nodes = (s_pitch, per_side, loads);
+        let (table, layers) = Self::solve_nodes(model, solver, nodes, reuse)?;
         if layers.0 == layers.1 {
             return Ok(table);
         }
@@ -215,7 +221,7 @@ impl FilmTable {
             ..settings.clone()
         };
         *solver = LineSolver::new(&fine);
-        match Self::solve_nodes(model, solver, s_pitch, per_side, loads) {
+        match Self::solve_nodes(model, solver, nodes, None) {
             Ok((again, _)) => Ok(again),
             // a contact the finer film alone does not solve (measured: the seed pair at
             // 5809 r/min, u_e = 30.4 m/s, SR 0.03 converges on 11 layers and stalls on 21):
@@ -231,9 +237,8 @@ impl FilmTable {
     fn solve_nodes(
         model: &FilmModel,
         solver: &mut LineSolver,
-        s_pitch: f64,
-        per_side: usize,
-        (w_lo, w_hi, n_loads): (f64, f64, usize),
+        (s_pitch, per_side, (w_lo, w_hi, n_loads)): (f64, usize, (f64, f64, usize)),
+        reuse: Option<&FilmTable>,
     ) -> Result<(FilmTable, (usize, usize)), TableError> {
         let g = model.gear.g_alpha;
         let pieces: Vec<(f64, f64)> = if s_pitch > 0.0 && s_pitch < g {
@@ -256,12 +261,18 @@ impl FilmTable {
             for (is, &sv) in s.nodes.iter().enumerate() {
                 for step in 0..n_loads {
                     let iw = snake(side * per_side + is, step, n_loads);
-                    let p = model.solve(solver, sv, loads.nodes[iw], solves > 0)?;
-                    let used = solver.layers();
-                    layers = (layers.0.min(used), layers.1.max(used));
-                    solves += 1;
                     let at = (is * n_loads + iw) * FIELDS;
-                    values[at..at + FIELDS].copy_from_slice(&p.fields());
+                    let known = reuse.and_then(|t| t.node_value(side, sv, &loads, iw));
+                    let (fields, used) = match known {
+                        Some(f) => (f, reuse.map_or(0, |t| t.film_layers)),
+                        None => {
+                            let p = model.solve(solver, sv, loads.nodes[iw], solves > 0)?;
+                            solves += 1;
+                            (p.fields(), solver.layers())
+                        }
+                    };
+                    layers = (layers.0.min(used), layers.1.max(used));
+                    values[at..at + FIELDS].copy_from_slice(&fields);
                 }
             }
             sides.push(Side { s, lo, hi, values });
@@ -272,6 +283,28 @@ impl FilmTable {
             film_layers: layers.1,
         };
         Ok((table, layers))
+    }
+
+    /// The tabulated fields at node `s` of side `side` and load node `iw` of `loads`, if this
+    /// table has that node (to 1e-12 of the side's length) on the same load nodes.
+    fn node_value(
+        &self,
+        side: usize,
+        s: f64,
+        loads: &Chebyshev,
+        iw: usize,
+    ) -> Option<[f64; FIELDS]> {
+        let sd = self.sides.get(side)?;
+        let same = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
+        let w_scale = loads.nodes.last().copied().unwrap_or(1.0).abs();
+        let same_loads = self.loads.nodes.len() == loads.nodes.len()
+            && (self.loads.nodes.iter().zip(&loads.nodes)).all(|(&a, &b)| same(a, b, w_scale));
+        let is = (sd.s.nodes.iter()).position(|&x| same(x, s, (sd.hi - sd.lo).abs()))?;
+        if !same_loads {
+            return None;
+        }
+        let at = (is * loads.nodes.len() + iw) * FIELDS;
+        sd.values.get(at..at + FIELDS)?.try_into().ok()
     }
 
     /// Interpolated film at (s, w′).

@@ -14,7 +14,10 @@
 //! quadratic). Thermal: then the outer temperature iteration of `coupling.rs` (Anderson-
 //! accelerated energy sweeps of `thermal.rs`, the pressures re-converged after each update,
 //! damping restarts on a stall; divergence told apart from a runaway; the line solver's side
-//! in `line_coupling.rs`). A direct solve that fails is retried on a finer film and by
+//! in `line_coupling.rs`). A thermal warm start keeps the previous temperatures (off the
+//! previous domain, its nearest end's) and converges the pressures at them, not the
+//! isothermal film first (at 50 m/s that film's pressures threw the warm temperatures away:
+//! first updates of 100–300 K, measured; the follow-omega chain at 10 166 r/min 160 → 94 s). A direct solve that fails is retried on a finer film and by
 //! continuation in speed (`continuation.rs`). The film thickness is second order in the grid
 //! spacing on smooth parts of the solution; the measured order is in docs/tehl-line.md. The
 //! domain rule is in `grid.rs`.
@@ -320,6 +323,9 @@ impl LineSolver {
         let keep = (!thermal).then(|| (self.warm.x[0], self.warm.x[n - 1]));
         self.prepare(c, lub, keep)?;
         self.warm_start(lub, thermal);
+        if thermal && self.warm.thermal {
+            return self.run_warm_thermal(lub);
+        }
         self.run(lub, thermal)
     }
 
@@ -406,14 +412,20 @@ impl LineSolver {
     fn warm_start(&mut self, lub: &Lubricant, thermal: bool) {
         let (n, nz) = (self.grid.n(), self.grid.nz());
         let (x, warm, temp) = (self.grid.x(), &self.warm, &mut self.heat.temp);
+        let m = warm.x.len();
         for i in 0..n {
-            let (j, f) = locate(&warm.x, x[i]);
+            // off the previous domain: its nearest end's column (the outlet's film is hot;
+            // T0 there cost the first updates a change of up to 180 K, measured at 50 m/s)
+            let (j, f) = match locate(&warm.x, x[i]) {
+                (Some(j), f) => (j, f),
+                (None, _) if x[i] < warm.x[0] => (0, 0.0),
+                (None, _) => (m - 2, 1.0),
+            };
             for k in 0..nz {
-                temp[i * nz + k] = match (j, thermal && warm.thermal) {
-                    (Some(j), true) => {
-                        (1.0 - f) * warm.t[j * nz + k] + f * warm.t[(j + 1) * nz + k]
-                    }
-                    _ => lub.t0_k,
+                temp[i * nz + k] = if thermal && warm.thermal {
+                    (1.0 - f) * warm.t[j * nz + k] + f * warm.t[(j + 1) * nz + k]
+                } else {
+                    lub.t0_k
                 };
             }
         }
@@ -465,6 +477,19 @@ impl LineSolver {
         if !thermal {
             return Ok(self.finish(lub, false, it, 0, step, 0.0));
         }
+        self.thermal_iteration(lub, it, step)
+    }
+
+    /// The thermal solve from a thermal warm start: the pressures converged at the warm
+    /// temperatures, then the outer iteration — not first the isothermal film, whose
+    /// pressures at high speed are far from the thermal ones and would throw the warm
+    /// temperatures away at the first update.
+    fn run_warm_thermal(&mut self, lub: &Lubricant) -> Result<FilmSolution, TehlError> {
+        let mut it = 0;
+        let mut merit = self.evaluate(lub, true).ok_or_else(|| {
+            self.breakdown(0, "warm film not positive or its residual not finite")
+        })?;
+        let step = self.newton_loop(lub, true, &mut it, &mut merit, self.cfg.tolerance_p)?;
         self.thermal_iteration(lub, it, step)
     }
 

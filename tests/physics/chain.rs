@@ -148,11 +148,12 @@ fn a_table_that_fails_its_check_is_solved_again_with_more_nodes() {
         c13.k_oil_rel_err <= s.chain.table_tolerance,
         "{c13:?} vs {c7:?}"
     );
-    // every solve is counted, those of the table given up included: 2 sides × nodes × loads
-    // for each table, the 8 checks of the one kept and 1 to 8 of the one given up
+    // every solve is counted, those of the table given up included: 2 sides × nodes × loads,
+    // the 8 checks of the table kept and 1 to 8 of the one given up — whose nodes the
+    // 13-node table holds (Lobatto nodes nest) and takes instead of solving them again
     let table = |per_side: usize| 2 * per_side * s.chain.table_load_nodes;
     assert_eq!(coarse.table_solves, table(7) + 8);
-    let given_up = fine.table_solves - table(7) - table(13) - 8;
+    let given_up = fine.table_solves - table(13) - 8;
     assert!((1..=8).contains(&given_up), "{}", fine.table_solves);
 }
 
