@@ -858,8 +858,11 @@ fn plot_million() -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Cold solves per speed in [`tehl_speeds`]; the best is printed.
+const COLD_REPEATS: usize = 3;
+
 /// Time thermal line solves of the study's 3-2 point (531 N/mm, R = 27.9 mm) at SR 0.5 over
-/// the speed range, cold and warm-started from the next lower speed.
+/// the speed range, cold (best of [`COLD_REPEATS`]) and warm-started from the next lower speed.
 fn tehl_speeds() -> anyhow::Result<()> {
     use crate::config::{LubricantConfig, SolidsConfig, TehlConfig};
     use crate::tehl::{LineContact, LineSolver, Lubricant};
@@ -873,25 +876,37 @@ fn tehl_speeds() -> anyhow::Result<()> {
         u_s: 0.5 * u_e,
     };
     warm.solve(&at(1.0), &lub, true)?;
+    // untimed: the first solve of the process pays for its pages and caches (measured: the
+    // first 2.65 m/s solves 1.4 × the later ones)
+    cold.solve(&at(2.65), &lub, true)?;
     let mut cold_ms = Vec::new();
     for u_e in [2.65, 10.0, 30.0, 50.0] {
         for (name, solver) in [("cold", &mut cold), ("warm", &mut warm)] {
-            let t = Instant::now();
-            let f = if name == "cold" {
-                solver.solve(&at(u_e), &lub, true)?
-            } else {
-                solver.solve_warm(&at(u_e), &lub, true)?
-            };
+            // a cold solve is the same solve each time: the best of COLD_REPEATS (the
+            // machine's other load moved one solve by up to 1.4 ×, measured); the warm one
+            // once (it moves the solver along the speeds)
+            let repeats = if name == "cold" { COLD_REPEATS } else { 1 };
+            let mut best = f64::INFINITY;
+            let mut f = None;
+            for _ in 0..repeats {
+                let t = Instant::now();
+                f = Some(if name == "cold" {
+                    solver.solve(&at(u_e), &lub, true)?
+                } else {
+                    solver.solve_warm(&at(u_e), &lub, true)?
+                });
+                best = best.min(t.elapsed().as_secs_f64() * 1e3);
+            }
+            let f = f.expect("at least one solve");
             println!(
-                "tehl thermal u_e {u_e:5.2} m/s SR 0.5 {name}: {:8.1} ms, {} Newton iterations, {} temperature updates, {} film layers, {} continuation solves",
-                t.elapsed().as_secs_f64() * 1e3,
+                "tehl thermal u_e {u_e:5.2} m/s SR 0.5 {name}: {best:8.1} ms, {} Newton iterations, {} temperature updates, {} film layers, {} continuation solves",
                 f.iterations,
                 f.thermal_updates,
                 f.nodes[1],
                 f.continuation_steps
             );
             if name == "cold" {
-                cold_ms.push((u_e, t.elapsed().as_secs_f64() * 1e3));
+                cold_ms.push((u_e, best));
             }
         }
     }

@@ -163,6 +163,56 @@ pub(super) struct Heat {
     pub best: SavedPressures,
     /// The pressures an update started from.
     pub entry: SavedPressures,
+    /// The viscosity temperature factors of `temp` for the Reynolds equation's frames.
+    pub factors: TemperatureFactors,
+}
+
+/// The viscosity law's temperature factor of each temperature of the field
+/// ([`Lubricant::temperature_factor`]), refreshed where a temperature or the law changed:
+/// while the pressures converge at fixed temperatures every Reynolds evaluation would
+/// otherwise take a logarithm and an exponential per node, layer and use (three uses per node
+/// per evaluation; measured, 8 % of a cold 50 m/s solve on 41 layers).
+#[derive(Debug, Clone)]
+pub(super) struct TemperatureFactors {
+    /// The factors.
+    tf: Vec<f64>,
+    /// The temperatures they are of (NaN: none).
+    of: Vec<f64>,
+    /// The law's parameters they are of: T0, T∞, S0, β, Barus (1) or Roelands (0).
+    law: [f64; 5],
+}
+
+impl TemperatureFactors {
+    fn new(len: usize) -> Self {
+        TemperatureFactors {
+            tf: vec![0.0; len],
+            of: vec![f64::NAN; len],
+            law: [f64::NAN; 5],
+        }
+    }
+
+    /// The factors of `temp` under `lub`'s law (recomputed where they are not).
+    fn refresh(&mut self, lub: &Lubricant, temp: &[f64]) -> &[f64] {
+        let barus = f64::from(u8::from(
+            lub.viscosity == crate::config::ViscosityLaw::Barus,
+        ));
+        let law = [lub.t0_k, lub.t_inf_k, lub.s0, lub.beta_per_k, barus];
+        if law
+            .iter()
+            .zip(&self.law)
+            .any(|(a, b)| a.to_bits() != b.to_bits())
+        {
+            self.of.fill(f64::NAN);
+            self.law = law;
+        }
+        for ((f, of), &t) in self.tf.iter_mut().zip(&mut self.of).zip(temp) {
+            if t.to_bits() != of.to_bits() {
+                *f = lub.temperature_factor(t);
+                *of = t;
+            }
+        }
+        &self.tf
+    }
 }
 
 /// Newton iterations and the last Newton step of the thermal iteration under way.
@@ -248,6 +298,7 @@ impl LineSolver {
                 outer: Coupling::new(n * nz, settings.anderson_depth),
                 best: SavedPressures::new(n),
                 entry: SavedPressures::new(n),
+                factors: TemperatureFactors::new(n * nz),
             },
             newton: NewtonProgress {
                 iterations: 0,
@@ -496,7 +547,7 @@ impl LineSolver {
     /// Film, fluxes and residuals of the current pressures at the temperatures (`thermal`)
     /// or T0; the merit, None when the film is not positive everywhere.
     pub(super) fn evaluate(&mut self, lub: &Lubricant, thermal: bool) -> Option<f64> {
-        let f = frame(&self.grid, lub, &self.heat, thermal);
+        let f = frame(&self.grid, lub, &mut self.heat, thermal);
         self.reynolds.evaluate(&f, &mut self.col)
     }
 
@@ -517,7 +568,7 @@ impl LineSolver {
             *it += 1;
             let direction = self.reynolds.newton_direction(&self.grid);
             let step = direction.map_err(|what| self.breakdown(*it, what))?;
-            let f = frame(&self.grid, lub, &self.heat, thermal);
+            let f = frame(&self.grid, lub, &mut self.heat, thermal);
             let searched = self.reynolds.line_search(&f, &mut self.col, *merit);
             *merit = searched.map_err(|what| self.breakdown(*it, what))?;
             if step < tol {
@@ -791,11 +842,16 @@ fn check_input(c: &LineContact) -> Result<(), TehlError> {
 
 /// The Reynolds system's frame: `grid`, `lub` and the temperatures of `heat` when `thermal`
 /// (else T0).
-fn frame<'a>(grid: &'a Grid, lub: &'a Lubricant, heat: &'a Heat, thermal: bool) -> Frame<'a> {
+fn frame<'a>(grid: &'a Grid, lub: &'a Lubricant, heat: &'a mut Heat, thermal: bool) -> Frame<'a> {
+    if thermal {
+        heat.factors.refresh(lub, &heat.temp);
+    }
+    let heat: &'a Heat = heat;
     Frame {
         grid,
         lub,
         temps: thermal.then_some(&heat.temp[..]),
+        factors: &heat.factors.tf,
     }
 }
 

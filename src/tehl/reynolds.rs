@@ -73,6 +73,9 @@ pub(super) struct Frame<'a> {
     pub lub: &'a Lubricant,
     /// The temperatures, K.
     pub temps: Option<&'a [f64]>,
+    /// Their viscosity temperature factors ([`super::lubricant::Lubricant::temperature_factor`],
+    /// the same layout), when `temps` is given.
+    pub factors: &'a [f64],
 }
 
 /// A copy of the pressures P and the gap H0 (the best field's, an update's entry).
@@ -259,7 +262,8 @@ impl Reynolds {
         match f.temps {
             Some(t) => {
                 let nz = f.grid.nz();
-                col.set_properties(f.lub, p, &t[i * nz..(i + 1) * nz]);
+                let at = i * nz..(i + 1) * nz;
+                col.set_properties_with_factors(f.lub, p, &t[at.clone()], &f.factors[at]);
             }
             None => col.set_uniform(f.lub, p, f.lub.t0_k),
         }

@@ -120,6 +120,12 @@ fn sinh_cosh_from_exp(a: f64, e: f64, inv: f64) -> (f64, f64) {
 /// Measured: libm's exp was 15 % of a cold 50 m/s line solve on 41 layers.
 const EXP_RESTART: usize = 8;
 
+/// The Poiseuille-flux search stops at a Newton step below this fraction of |g| (plus τ0/h
+/// for Ree–Eyring, the gradient's own scale) ([`Column::solve_poiseuille_flux`]): g is then
+/// known to round-off, a few ulps. (Measured: at 1e-12 a cavitated outlet station of the
+/// cold 50 m/s solve flipped between two temperatures 43 K apart, the solve 2.2 × slower.)
+const FLUX_STEP_TOLERANCE: f64 = 1e-14;
+
 /// Shear law with its parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Law {
@@ -247,12 +253,28 @@ impl Column {
 
     /// Properties at pressure `p` (Pa) and layer temperatures `t` (K, one per layer).
     pub fn set_properties(&mut self, lub: &Lubricant, p: f64, t: &[f64]) {
+        for (f, &tk) in self.temp_factor.iter_mut().zip(t) {
+            *f = lub.temperature_factor(tk);
+        }
+        self.set_from_factors(lub, p, t);
+    }
+
+    /// [`Column::set_properties`] with the temperature factors `tf` of `t` already at hand
+    /// ([`Lubricant::temperature_factor`] of each, e.g. cached while the temperatures are
+    /// fixed): the same values, without their logarithm and exponential.
+    pub fn set_properties_with_factors(&mut self, lub: &Lubricant, p: f64, t: &[f64], tf: &[f64]) {
+        let n = self.n;
+        self.temp_factor[..n].copy_from_slice(&tf[..n]);
+        self.set_from_factors(lub, p, t);
+    }
+
+    /// The properties from the temperature factors in `temp_factor`.
+    fn set_from_factors(&mut self, lub: &Lubricant, p: f64, t: &[f64]) {
         let pf = lub.pressure_factor(p);
         let (dens, dens_p) = lub.density_pressure_part(p);
         for (k, &tk) in t.iter().enumerate().take(self.n) {
-            let tf = lub.temperature_factor(tk);
+            let tf = self.temp_factor[k];
             let (l, lp) = lub.ln_eta_ratio(pf, tf);
-            self.temp_factor[k] = tf;
             self.inv_eta[k] = (-l).exp() / lub.eta0_pa_s;
             self.lneta_p[k] = lp;
             self.rho[k] = lub.rho0 * (1.0 + dens - lub.expansion_per_k * (tk - lub.t0_k));
@@ -460,9 +482,9 @@ impl Column {
         qp: f64,
     ) -> f64 {
         let target = qp + h * self.couette_per_gap(u1, u2).0;
-        let cap = match law {
-            Law::Newtonian => f64::INFINITY,
-            Law::Eyring { tau0 } => 2.0 * tau0 / h,
+        let (cap, g_scale) = match law {
+            Law::Newtonian => (f64::INFINITY, 0.0),
+            Law::Eyring { tau0 } => (2.0 * tau0 / h, tau0 / h),
         };
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         let mut g = g;
@@ -487,6 +509,14 @@ impl Column {
             } else {
                 step
             };
+            // a step below FLUX_STEP_TOLERANCE of g: converged as far as the flux's round-off
+            // allows (where the flux is mostly Couette flow its sum over the layers is noisy
+            // at 1e-12 of the target, above the 1e-13 asked, and the Newton steps on that noise
+            // otherwise bounce in a bracket until one lands exactly — measured at 50 m/s on 41
+            // layers: 36 % of the searches, 12.5 solves each, 73 % of all column solves)
+            if capped.abs() <= FLUX_STEP_TOLERANCE * (g.abs() + g_scale) {
+                break;
+            }
             let mut next = g + capped;
             if !(next > lo && next < hi) {
                 next = if lo.is_finite() && hi.is_finite() {
