@@ -3,7 +3,7 @@
 # the three variants: the figure docs/figures/chain-over-omega.png and the rows
 # docs/figures/chain-over-omega.json that the README's table is generated from
 # (scripts/over-omega-table.py). Cached by build in results/seed/cache; a code change
-# recomputes (81 s on two cores, measured). Extra arguments go to `gearsweep chain`
+# recomputes (57 s on two cores, measured). Extra arguments go to `gearsweep chain`
 # (e.g. --set chain.table_tolerance=0.1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
