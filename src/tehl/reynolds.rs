@@ -269,53 +269,67 @@ impl Reynolds {
         }
     }
 
-    /// Couette fluxes q0 = h m(p, T) at the nodes and their derivatives, scaled by
-    /// ρ0 u_e a²/R.
-    fn node_couette(&mut self, f: &Frame, col: &mut Column) {
-        let sc = f.grid.sc();
-        let inv = 1.0 / (f.lub.rho0 * sc.u_e);
+    /// The fluxes node by node, each node's column set once (it serves the node's Couette
+    /// flux and both faces it borders; measured, three settings per node per evaluation were
+    /// a third of the Reynolds evaluation on 41 layers).
+    fn node_fluxes(&mut self, fr: &Frame, col: &mut Column) {
+        let sc = fr.grid.sc();
+        let gfac = sc.p_h / (sc.a * sc.dx);
+        let mut left = None;
         for i in 0..self.n {
-            Self::column_at_node(f, col, i, sc.p_h * self.p[i]);
-            let (m, dm) = col.couette_per_gap(sc.u1, sc.u2);
-            self.q0[i] = self.h[i] * m * inv;
-            self.q0_h[i] = m * inv;
-            self.q0_p[i] = self.h[i] * dm * sc.p_h * inv;
+            Self::column_at_node(fr, col, i, sc.p_h * self.p[i]);
+            self.node_couette(fr, col, i);
+            if let Some(l) = left.take() {
+                let g = gfac * (self.p[i] - self.p[i - 1]);
+                let right = self.node_poiseuille(fr, col, i, g);
+                self.face_poiseuille(i - 1, g, [gfac, sc.p_h, sc.hs], [l, right]);
+            }
+            if i + 1 < self.n {
+                let g = gfac * (self.p[i + 1] - self.p[i]);
+                left = Some(self.node_poiseuille(fr, col, i, g));
+            }
         }
     }
 
-    /// Poiseuille fluxes q(g) − q(0) at the faces and their derivatives with respect to the
-    /// two neighbouring pressures and gaps (scaled). Each node's state (p, h, T) gives a flux
+    /// Couette flux q0 = h m(p, T) at node i (its column set) and its derivatives, scaled
+    /// by ρ0 u_e a²/R.
+    fn node_couette(&mut self, f: &Frame, col: &Column, i: usize) {
+        let sc = f.grid.sc();
+        let inv = 1.0 / (f.lub.rho0 * sc.u_e);
+        let (m, dm) = col.couette_per_gap(sc.u1, sc.u2);
+        self.q0[i] = self.h[i] * m * inv;
+        self.q0_h[i] = m * inv;
+        self.q0_p[i] = self.h[i] * dm * sc.p_h * inv;
+    }
+
+    /// Poiseuille flux q(g) − q(0) through face f and its derivatives with respect to the
+    /// two neighbouring pressures and gaps (scaled), from its nodes' fluxes at the face
+    /// gradient g. Each node's state (p, h, T) gives a flux
     /// coefficient e = −(q(g) − q(0))/g at the face gradient g (for a Newtonian film
     /// ρh³/(12η)); the face uses their logarithmic mean (e_i − e_{i+1})/ln(e_i/e_{i+1}). That
     /// is the exact cell flux when the coefficient varies exponentially with pressure across
     /// the cell at constant flux (q Δx = −∫e dp): the mean pressure's coefficient (geometric
     /// mean) blocks the flux across a steep outlet pressure drop and stalls Newton there, the
     /// arithmetic mean lets too much flow back through the inlet at heavy loads.
-    fn face_poiseuille(&mut self, fr: &Frame, col: &mut Column) {
-        let sc = fr.grid.sc();
-        let gfac = sc.p_h / (sc.a * sc.dx);
-        for f in 0..self.n - 1 {
-            let g = gfac * (self.p[f + 1] - self.p[f]);
-            let left = self.node_poiseuille(fr, col, f, g);
-            let right = self.node_poiseuille(fr, col, f + 1, g);
-            let (el, er) = (left.coefficient(g), right.coefficient(g));
-            let (lm, da, db) = log_mean(el, er);
-            self.qp[f] = -lm * g;
-            let dg = -lm - da * (-left.dg - el) - db * (-right.dg - er);
-            self.qp_l[f] = sc.p_h * da * left.dp - gfac * dg;
-            self.qp_r[f] = sc.p_h * db * right.dp + gfac * dg;
-            self.qp_hl[f] = sc.hs * da * left.dh;
-            self.qp_hr[f] = sc.hs * db * right.dh;
-        }
+    fn face_poiseuille(&mut self, f: usize, g: f64, scales: [f64; 3], nodes: [Poiseuille; 2]) {
+        let [gfac, p_h, hs] = scales;
+        let [left, right] = nodes;
+        let (el, er) = (left.coefficient(g), right.coefficient(g));
+        let (lm, da, db) = log_mean(el, er);
+        self.qp[f] = -lm * g;
+        let dg = -lm - da * (-left.dg - el) - db * (-right.dg - er);
+        self.qp_l[f] = p_h * da * left.dp - gfac * dg;
+        self.qp_r[f] = p_h * db * right.dp + gfac * dg;
+        self.qp_hl[f] = hs * da * left.dh;
+        self.qp_hr[f] = hs * db * right.dh;
     }
 
-    /// Poiseuille flux q(g) − q(0) of node i's state (p, h, T) at gradient g (Pa/m), scaled
-    /// by ρ0 u_e a²/R, with its derivatives in p (1/Pa), g (m/Pa) and h (1/m).
+    /// Poiseuille flux q(g) − q(0) of node i's state (p, h, T; its column set) at gradient g
+    /// (Pa/m), scaled by ρ0 u_e a²/R, with its derivatives in p (1/Pa), g (m/Pa) and h (1/m).
     fn node_poiseuille(&self, f: &Frame, col: &mut Column, i: usize, g: f64) -> Poiseuille {
         let sc = f.grid.sc();
         let inv = 1.0 / sc.qs;
         let h = sc.hs * self.h[i];
-        Self::column_at_node(f, col, i, sc.p_h * self.p[i]);
         col.solve(sc.law, h, g, sc.u1, sc.u2);
         let (m, dm) = col.couette_per_gap(sc.u1, sc.u2);
         let d = col.flux_derivatives();
@@ -386,8 +400,7 @@ impl Reynolds {
         if hmin.is_nan() || hmin <= 0.0 {
             return None;
         }
-        self.node_couette(f, col);
-        self.face_poiseuille(f, col);
+        self.node_fluxes(f, col);
         let m = self.residuals(f.grid);
         m.is_finite().then_some(m)
     }
