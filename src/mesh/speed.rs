@@ -291,3 +291,37 @@ fn omega_row(
         error: None,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::longest_first;
+    use std::sync::Mutex;
+
+    /// On one thread the jobs start in descending cost; the results come back in the jobs'
+    /// order (and on two threads too).
+    #[test]
+    fn longest_first_starts_the_costliest_and_keeps_the_order() {
+        let jobs = [3.0, 9.0, 1.0, 7.0, 5.0];
+        for threads in [1, 2] {
+            let started = Mutex::new(Vec::new());
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let out = pool.install(|| {
+                longest_first(
+                    &jobs,
+                    |&c| c,
+                    |&c| {
+                        started.lock().unwrap().push(c);
+                        2.0 * c
+                    },
+                )
+            });
+            assert_eq!(out, [6.0, 18.0, 2.0, 14.0, 10.0]);
+            if threads == 1 {
+                assert_eq!(*started.lock().unwrap(), [9.0, 7.0, 5.0, 3.0, 1.0]);
+            }
+        }
+    }
+}

@@ -866,3 +866,34 @@ fn sweep_input<'a>(
     let sc = grid.sc();
     nodes.input(first, sc.dx_m(), &sc.sweep_contact(), cfg)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{LubricantConfig, SolidsConfig};
+
+    /// The cached factors are the law's of the temperatures asked, after a change of either:
+    /// the same field under another S0 (a warm start keeps the field) is recomputed, and a
+    /// changed temperature alone too.
+    #[test]
+    fn temperature_factors_follow_the_law_and_the_field() {
+        let lub = |s0: f64| {
+            let cfg = LubricantConfig {
+                roelands_s0: s0,
+                ..LubricantConfig::default()
+            };
+            Lubricant::new(&cfg, &SolidsConfig::default())
+        };
+        let (a, b) = (lub(1.1), lub(1.3));
+        let mut temp = vec![320.0, 350.0, 410.0];
+        let mut f = TemperatureFactors::new(temp.len());
+        let exact = |l: &Lubricant, t: &[f64]| -> Vec<f64> {
+            t.iter().map(|&x| l.temperature_factor(x)).collect()
+        };
+        assert_eq!(f.refresh(&a, &temp), exact(&a, &temp));
+        assert_eq!(f.refresh(&b, &temp), exact(&b, &temp));
+        assert_ne!(exact(&a, &temp), exact(&b, &temp));
+        temp[1] = 360.0;
+        assert_eq!(f.refresh(&b, &temp), exact(&b, &temp));
+    }
+}
