@@ -257,3 +257,20 @@ fn the_cold_solve_at_50_m_per_s_converges_directly_near_the_81_layer_film() {
     }
     assert!(f.heat.imbalance().abs() < 1e-3, "{:?}", f.heat);
 }
+
+/// A thermal warm start keeps its temperatures: solved again warm, a converged 30 m/s
+/// contact (41 layers) needs a single temperature update and the same film. (Before issue 24
+/// the warm start converged the isothermal film first, whose pressures threw the warm
+/// temperatures away: 100–300 K at its first update, a dozen updates and more.)
+#[test]
+fn a_thermal_warm_start_from_the_same_contact_takes_one_update() {
+    let c = contact(30.0, 0.5);
+    let lub = lubricant();
+    let mut s = LineSolver::new(&TehlConfig::default());
+    let cold = s.solve(&c, &lub, true).unwrap();
+    let warm = s.solve_warm(&c, &lub, true).unwrap();
+    assert_eq!(warm.nodes[1], 41);
+    assert!(warm.thermal_updates <= 2, "{} updates", warm.thermal_updates);
+    assert!((warm.h_c_m / cold.h_c_m - 1.0).abs() < 1e-6);
+    assert!((warm.dt_flash_k / cold.dt_flash_k - 1.0).abs() < 1e-5);
+}
