@@ -270,7 +270,11 @@ fn a_thermal_warm_start_from_the_same_contact_takes_one_update() {
     let cold = s.solve(&c, &lub, true).unwrap();
     let warm = s.solve_warm(&c, &lub, true).unwrap();
     assert_eq!(warm.nodes[1], 41);
-    assert!(warm.thermal_updates <= 2, "{} updates", warm.thermal_updates);
+    assert!(
+        warm.thermal_updates <= 2,
+        "{} updates",
+        warm.thermal_updates
+    );
     assert!((warm.h_c_m / cold.h_c_m - 1.0).abs() < 1e-6);
     assert!((warm.dt_flash_k / cold.dt_flash_k - 1.0).abs() < 1e-5);
 }
