@@ -252,6 +252,7 @@ impl FilmTable {
             1
         };
         let loads = Chebyshev::new(w_lo, w_hi, n_loads);
+        let reuse = reuse.filter(|t| t.has_loads(&loads));
         let mut sides = Vec::new();
         let mut solves = 0;
         let mut layers = (usize::MAX, 0);
@@ -262,7 +263,7 @@ impl FilmTable {
                 for step in 0..n_loads {
                     let iw = snake(side * per_side + is, step, n_loads);
                     let at = (is * n_loads + iw) * FIELDS;
-                    let known = reuse.and_then(|t| t.node_value(side, sv, &loads, iw));
+                    let known = reuse.and_then(|t| t.node_value(side, sv, iw));
                     let (fields, used) = match known {
                         Some(f) => (f, reuse.map_or(0, |t| t.film_layers)),
                         None => {
@@ -285,25 +286,21 @@ impl FilmTable {
         Ok((table, layers))
     }
 
-    /// The tabulated fields at node `s` of side `side` and load node `iw` of `loads`, if this
-    /// table has that node (to 1e-12 of the side's length) on the same load nodes.
-    fn node_value(
-        &self,
-        side: usize,
-        s: f64,
-        loads: &Chebyshev,
-        iw: usize,
-    ) -> Option<[f64; FIELDS]> {
+    /// Whether this table's load nodes are `loads` (to 1e-12 of the largest).
+    fn has_loads(&self, loads: &Chebyshev) -> bool {
+        let scale = loads.nodes.last().copied().unwrap_or(1.0).abs();
+        self.loads.nodes.len() == loads.nodes.len()
+            && (self.loads.nodes.iter().zip(&loads.nodes))
+                .all(|(&a, &b)| (a - b).abs() <= 1e-12 * scale)
+    }
+
+    /// The tabulated fields at node `s` of side `side` (to 1e-12 of the side's length) and
+    /// load node `iw`, if this table has that node (its loads checked by [`FilmTable::has_loads`]).
+    fn node_value(&self, side: usize, s: f64, iw: usize) -> Option<[f64; FIELDS]> {
         let sd = self.sides.get(side)?;
-        let same = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
-        let w_scale = loads.nodes.last().copied().unwrap_or(1.0).abs();
-        let same_loads = self.loads.nodes.len() == loads.nodes.len()
-            && (self.loads.nodes.iter().zip(&loads.nodes)).all(|(&a, &b)| same(a, b, w_scale));
-        let is = (sd.s.nodes.iter()).position(|&x| same(x, s, (sd.hi - sd.lo).abs()))?;
-        if !same_loads {
-            return None;
-        }
-        let at = (is * loads.nodes.len() + iw) * FIELDS;
+        let tol = 1e-12 * (sd.hi - sd.lo).abs();
+        let is = (sd.s.nodes.iter()).position(|&x| (x - s).abs() <= tol)?;
+        let at = (is * self.loads.nodes.len() + iw) * FIELDS;
         sd.values.get(at..at + FIELDS)?.try_into().ok()
     }
 

@@ -365,7 +365,7 @@ impl LineSolver {
             self.prepare(c, lub, None)?;
             self.hertz_start(lub);
             self.unlimited_start(lub);
-            return self.run(lub, thermal);
+            return self.run(lub, thermal, false);
         }
         // a thermal film at high speed depends on the inlet length by up to 2 %: a thermal
         // solve takes its own domain (the warm fields interpolated onto it), so the result does
@@ -374,10 +374,7 @@ impl LineSolver {
         let keep = (!thermal).then(|| (self.warm.x[0], self.warm.x[n - 1]));
         self.prepare(c, lub, keep)?;
         self.warm_start(lub, thermal);
-        if thermal && self.warm.thermal {
-            return self.run_warm_thermal(lub);
-        }
-        self.run(lub, thermal)
+        self.run(lub, thermal, thermal && self.warm.thermal)
     }
 
     /// Solve `c` and its tangent oil-film stiffness −∂w′/∂h_c (N/m²) by central differences
@@ -517,30 +514,25 @@ impl LineSolver {
         }
     }
 
-    /// The isothermal Newton iteration to convergence; then, when `thermal`, the outer
-    /// temperature iteration of `coupling.rs` (`line_coupling.rs`).
-    fn run(&mut self, lub: &Lubricant, thermal: bool) -> Result<FilmSolution, TehlError> {
+    /// The Newton iteration to convergence — at T0, or at the field's temperatures when
+    /// `at_field` (a thermal warm start: not first the isothermal film, whose pressures at
+    /// high speed are far from the thermal ones and would throw the warm temperatures away at
+    /// the first update) — then, when `thermal`, the outer temperature iteration of
+    /// `coupling.rs` (`line_coupling.rs`).
+    fn run(
+        &mut self,
+        lub: &Lubricant,
+        thermal: bool,
+        at_field: bool,
+    ) -> Result<FilmSolution, TehlError> {
         let mut it = 0;
-        let mut merit = self.evaluate(lub, false).ok_or_else(|| {
+        let mut merit = self.evaluate(lub, at_field).ok_or_else(|| {
             self.breakdown(0, "initial film not positive or its residual not finite")
         })?;
-        let step = self.newton_loop(lub, false, &mut it, &mut merit, self.cfg.tolerance_p)?;
+        let step = self.newton_loop(lub, at_field, &mut it, &mut merit, self.cfg.tolerance_p)?;
         if !thermal {
             return Ok(self.finish(lub, false, it, 0, step, 0.0));
         }
-        self.thermal_iteration(lub, it, step)
-    }
-
-    /// The thermal solve from a thermal warm start: the pressures converged at the warm
-    /// temperatures, then the outer iteration — not first the isothermal film, whose
-    /// pressures at high speed are far from the thermal ones and would throw the warm
-    /// temperatures away at the first update.
-    fn run_warm_thermal(&mut self, lub: &Lubricant) -> Result<FilmSolution, TehlError> {
-        let mut it = 0;
-        let mut merit = self.evaluate(lub, true).ok_or_else(|| {
-            self.breakdown(0, "warm film not positive or its residual not finite")
-        })?;
-        let step = self.newton_loop(lub, true, &mut it, &mut merit, self.cfg.tolerance_p)?;
         self.thermal_iteration(lub, it, step)
     }
 

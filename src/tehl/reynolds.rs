@@ -270,8 +270,8 @@ impl Reynolds {
     }
 
     /// The fluxes node by node, each node's column set once (it serves the node's Couette
-    /// flux and both faces it borders; measured, three settings per node per evaluation were
-    /// a third of the Reynolds evaluation on 41 layers).
+    /// flux and both faces it borders, instead of three settings per node per evaluation:
+    /// measured, a cold 50 m/s solve on 41 layers about 5 % faster, results bit-identical).
     fn node_fluxes(&mut self, fr: &Frame, col: &mut Column) {
         let sc = fr.grid.sc();
         let gfac = sc.p_h / (sc.a * sc.dx);

@@ -117,7 +117,8 @@ fn sinh_cosh_from_exp(a: f64, e: f64, inv: f64) -> (f64, f64) {
 /// e^(ζ_k b) over the uniform layers is taken by products of e^(Δζ b) from an exact
 /// exponential every this many layers (the products' rounding grows with their count: at most
 /// this many ulps, inside the round-off of a = t + ζ_k b itself for |a| ≥ [`SINH_CANCEL`]).
-/// Measured: libm's exp was 15 % of a cold 50 m/s line solve on 41 layers.
+/// (Measured: libm's exp was 15 % of a cold 50 m/s line solve on 41 layers, these and the
+/// viscosity law's together.)
 const EXP_RESTART: usize = 8;
 
 /// The Poiseuille-flux search stops at a Newton step below this fraction of |g| (plus τ0/h

@@ -12,7 +12,7 @@ use crate::common::*;
 use gearsweep::config::{LubricantConfig, Rheology, SolidsConfig, TehlConfig};
 use gearsweep::tehl::reference::{
     hamrock_dowson, nijenbanning, point_groups, point_heavy_case, point_isothermal_cases,
-    study_point_cases, PointCase, POINT_HERTZ_TOL,
+    study_point_cases, Expected, PointCase, POINT_HERTZ_TOL,
 };
 use gearsweep::tehl::{LineSolver, Lubricant, PointContact, PointSolution, PointSolver};
 
@@ -21,6 +21,39 @@ fn small_grid() -> TehlConfig {
     cfg.point.nodes = 65;
     cfg.point.levels = Some(3);
     cfg
+}
+
+/// The isothermal film references of case `c` with lubricant `lub`: Hamrock–Dowson's h_min
+/// and h_c, Nijenbanning's h_c.
+fn film_references(c: &PointCase, lub: &Lubricant) -> [Expected; 3] {
+    let (rx, ry) = (c.contact.rx_m, c.contact.ry_m);
+    let gr = point_groups(
+        c.contact.load_n,
+        rx,
+        c.contact.u_e,
+        lub.eta0_pa_s,
+        lub.alpha_star(),
+        lub.e_reduced_pa,
+    );
+    let (hd_min, hd_c) = hamrock_dowson(&gr, rx, ry);
+    [hd_min, hd_c, nijenbanning(&gr, rx, ry)]
+}
+
+/// h_c within Hamrock–Dowson's or Nijenbanning's band, h_min within Hamrock–Dowson's.
+fn assert_film_bands(label: &str, f: &PointSolution, [hd_min, hd_c, nij]: &[Expected; 3]) {
+    assert!(
+        hd_c.holds(f.h_c_m) || nij.holds(f.h_c_m),
+        "{label}: h_c {:.4e} vs Hamrock–Dowson {:+.3}, Nijenbanning {:+.3}",
+        f.h_c_m,
+        hd_c.rel_err(f.h_c_m),
+        nij.rel_err(f.h_c_m)
+    );
+    assert!(
+        hd_min.holds(f.h_min_m),
+        "{label}: h_min {:.4e} vs Hamrock–Dowson {:+.3}",
+        f.h_min_m,
+        hd_min.rel_err(f.h_min_m)
+    );
 }
 
 /// h_c within 15 % of Hamrock–Dowson or Nijenbanning, h_min within 15 % of Hamrock–Dowson
@@ -35,32 +68,7 @@ fn isothermal_grid_matches_hamrock_dowson_or_nijenbanning() {
     for c in &cases {
         let lub = Lubricant::new(&c.lubricant, &c.solids);
         let f = s.solve(&c.contact, &lub, false).unwrap();
-        let (rx, ry) = (c.contact.rx_m, c.contact.ry_m);
-        let gr = point_groups(
-            c.contact.load_n,
-            rx,
-            c.contact.u_e,
-            lub.eta0_pa_s,
-            lub.alpha_star(),
-            lub.e_reduced_pa,
-        );
-        let (hd_min, hd_c) = hamrock_dowson(&gr, rx, ry);
-        let nij = nijenbanning(&gr, rx, ry);
-        assert!(
-            hd_c.holds(f.h_c_m) || nij.holds(f.h_c_m),
-            "{}: h_c {:.4e} vs Hamrock–Dowson {:+.3}, Nijenbanning {:+.3}",
-            c.name,
-            f.h_c_m,
-            hd_c.rel_err(f.h_c_m),
-            nij.rel_err(f.h_c_m)
-        );
-        assert!(
-            hd_min.holds(f.h_min_m),
-            "{}: h_min {:.4e} vs Hamrock–Dowson {:+.3}",
-            c.name,
-            f.h_min_m,
-            hd_min.rel_err(f.h_min_m)
-        );
+        assert_film_bands(&c.name, &f, &film_references(c, &lub));
         let load = f.load_integral_n / c.contact.load_n - 1.0;
         assert!(load.abs() <= 1e-6, "{}: load integral {load:e}", c.name);
     }
@@ -92,16 +100,7 @@ fn grid_convergence_cases() -> Vec<PointCase> {
 fn check_grid_convergence(nodes: [usize; 3]) {
     for c in grid_convergence_cases() {
         let lub = Lubricant::new(&c.lubricant, &c.solids);
-        let gr = point_groups(
-            c.contact.load_n,
-            c.contact.rx_m,
-            c.contact.u_e,
-            lub.eta0_pa_s,
-            lub.alpha_star(),
-            lub.e_reduced_pa,
-        );
-        let (hd_min, hd_c) = hamrock_dowson(&gr, c.contact.rx_m, c.contact.ry_m);
-        let nij = nijenbanning(&gr, c.contact.rx_m, c.contact.ry_m);
+        let refs = film_references(&c, &lub);
         let mut got = Vec::new();
         for n in nodes {
             let mut cfg = TehlConfig::default();
@@ -123,19 +122,7 @@ fn check_grid_convergence(nodes: [usize; 3]) {
             if n < 129 {
                 continue; // 65 nodes are 12 % below the grid limit (circle): not the bands' grid
             }
-            assert!(
-                hd_c.holds(f.h_c_m) || nij.holds(f.h_c_m),
-                "{} on {n} nodes: h_c vs Hamrock–Dowson {:+.3}, Nijenbanning {:+.3}",
-                c.name,
-                hd_c.rel_err(f.h_c_m),
-                nij.rel_err(f.h_c_m)
-            );
-            assert!(
-                hd_min.holds(f.h_min_m),
-                "{} on {n} nodes: h_min vs Hamrock–Dowson {:+.3}",
-                c.name,
-                hd_min.rel_err(f.h_min_m)
-            );
+            assert_film_bands(&format!("{} on {n} nodes", c.name), &f, &refs);
         }
         for w in got.windows(2) {
             assert!(
