@@ -11,7 +11,7 @@ use crate::dynamics::{OrbitClass, Verification};
 use std::path::Path;
 
 /// Most mesh-coupled Floquet multipliers stored per attractor.
-const FLOQUET: usize = super::chunk::FLOQUET_MAX;
+const FLOQUET: usize = super::columns::FLOQUET_MAX;
 
 /// Label of an initial condition no merged unit holds (a partial merge).
 pub const LABEL_MISSING: i32 = -4;

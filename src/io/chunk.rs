@@ -12,7 +12,7 @@
 //! the checksum matches and `complete` is 1. Written atomically: a unit is done exactly when
 //! its chunk exists under its final name.
 
-use super::columns::{fold_str, Column, Values, DIGEST_START};
+use super::columns::{fold_str, Column, Values, DIGEST_START, FLOQUET_MAX};
 use super::{attr_num, attr_str, h5err, read_attr_num, read_attr_str, IoError};
 use crate::dynamics::Orbit;
 use crate::mesh::flash::FlashRecord;
@@ -21,9 +21,6 @@ use std::path::{Path, PathBuf};
 
 /// Format tag of chunk files.
 pub const CHUNK_FORMAT: &str = "gearsweep-chunk-1";
-
-/// Maximum number of Floquet multipliers stored per Ω (the 5-DOF state dimension).
-pub const FLOQUET_MAX: usize = 10;
 
 /// What identifies a chunk.
 #[derive(Debug, Clone, PartialEq)]

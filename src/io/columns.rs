@@ -6,6 +6,10 @@ use super::{h5err, IoError};
 use ndarray::{ArrayD, IxDyn};
 use std::path::Path;
 
+/// Maximum number of Floquet multipliers stored per Ω (the 5-DOF state dimension): the row
+/// width of every Floquet column, in chunks and in `results.h5`.
+pub const FLOQUET_MAX: usize = 10;
+
 /// Typed values of a column, flattened row-major.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Values {

@@ -11,6 +11,7 @@ pub mod dir;
 pub mod plan;
 pub mod reduce;
 mod reduce_basins;
+mod reduce_units;
 pub mod slurm;
 pub mod worker;
 

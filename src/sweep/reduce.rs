@@ -3,26 +3,11 @@
 
 use super::dir::ResultsDir;
 use super::plan::Plan;
+use super::reduce_units::{complete, read_for_merge, results_header, same_coefficients};
 use super::SweepError;
 use crate::io::merge::ResultsWriter;
-use crate::io::results::ResultsHeader;
-use std::path::PathBuf;
 
-/// What the reducer did.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReduceSummary {
-    /// Path written.
-    pub path: PathBuf,
-    /// Units merged.
-    pub merged: usize,
-    /// Units in the plan.
-    pub total: usize,
-    /// Units not merged, with the reason (no chunk, or why it did not validate).
-    pub skipped: Vec<(usize, String)>,
-    /// Why the `results.h5` that was there could not be extended and was rebuilt from the
-    /// chunks instead (it opens but cannot be read whole), if so.
-    pub rebuilt: Option<String>,
-}
+pub use super::reduce_units::{reasons, ReduceSummary};
 
 /// How to merge.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -60,11 +45,11 @@ pub fn reduce(
         rebuilt = Some(e.to_string());
         None
     } else {
-        ResultsWriter::resume(&path, header(plan))?
+        ResultsWriter::resume(&path, results_header(plan))?
     };
     let mut w = match previous {
         Some(w) => w,
-        None => ResultsWriter::create(&path, header(plan))?,
+        None => ResultsWriter::create(&path, results_header(plan))?,
     };
     let mut skipped = Vec::new();
     for u in 0..plan.units.len() {
@@ -77,24 +62,14 @@ pub fn reduce(
                 Err(_) => w.forget(u),
             }
         }
-        let chunk = match dir.read_unit(plan, u) {
+        let chunk = match read_for_merge(dir, plan, u) {
             Ok(c) => c,
-            Err(e) => {
-                let why = if chunk_file.exists() {
-                    e.to_string()
-                } else {
-                    "no chunk".into()
-                };
-                skipped.push((u, why));
+            Err(skip) => {
+                skipped.push(skip);
                 continue;
             }
         };
-        let g = plan.units[u].grid;
-        if let Some(c) = w.coefficients(g) {
-            if *c != chunk.coefficients {
-                return Err(SweepError::MixedCoefficients { grid: g, unit: u });
-            }
-        }
+        same_coefficients(&w, plan, u, &chunk)?;
         w.add(u, plan.units[u].branch, &chunk)?;
     }
     if !opts.partial {
@@ -116,74 +91,4 @@ fn readable_whole(path: &std::path::Path) -> Result<(), crate::io::IoError> {
         crate::io::verify::verify_h5(path)?;
     }
     Ok(())
-}
-
-/// Ok when no unit was skipped, else the `Incomplete` error naming the first skipped units
-/// and why (a reduce without `--partial`).
-pub fn complete(
-    dir: &ResultsDir,
-    plan: &Plan,
-    skipped: &[(usize, String)],
-) -> Result<(), SweepError> {
-    if skipped.is_empty() {
-        return Ok(());
-    }
-    Err(SweepError::Incomplete {
-        dir: dir.root.display().to_string(),
-        missing: skipped.len(),
-        total: plan.units.len(),
-        first: skipped.iter().take(8).map(|s| s.0).collect(),
-        reasons: reasons(skipped),
-    })
-}
-
-/// The first few reasons, one per line, for messages.
-pub fn reasons(skipped: &[(usize, String)]) -> String {
-    skipped
-        .iter()
-        .filter(|(_, why)| why != "no chunk")
-        .take(4)
-        .map(|(u, why)| format!("\n  unit {u}: {why}"))
-        .collect()
-}
-
-/// The results header of a plan: axes, labels, resolved parameters (from the plan's grid
-/// points, as planned).
-pub(super) fn header(plan: &Plan) -> ResultsHeader {
-    ResultsHeader {
-        name: plan.name.clone(),
-        identity: plan.identity.clone(),
-        version: plan.version.clone(),
-        sweep_text: plan.sweep_text.clone(),
-        overrides: plan.overrides.clone(),
-        source_path: plan.source_path.clone(),
-        omega: plan.omega.clone(),
-        branches: plan.branches.iter().map(|b| b.name().to_string()).collect(),
-        grid_keys: plan.grid_keys.clone(),
-        grid_values: plan.grid.iter().map(|p| p.numeric_values()).collect(),
-        grid_labels: plan.grid.iter().map(|p| p.label.clone()).collect(),
-        resolved_json: plan
-            .grid
-            .iter()
-            .map(|p| serde_json::to_string(&p.sweep).expect("a sweep serialises"))
-            .collect(),
-        units_total: plan.units.len(),
-        flash: plan.grid.iter().any(|p| p.sweep.dynamics.record.flash),
-        teeth_pinion: plan
-            .grid
-            .iter()
-            .map(|p| p.sweep.gear.teeth_pinion)
-            .collect(),
-        poincare_width: plan
-            .grid
-            .iter()
-            .map(|p| p.sweep.dynamics.record.recorded_periods as usize)
-            .max()
-            .unwrap_or(0),
-        basins: plan
-            .is_basins()
-            .then(|| plan.grid[0].sweep.basins.as_ref())
-            .flatten()
-            .map(|b| b.components.clone()),
-    }
 }

@@ -7,7 +7,9 @@
 
 use super::dir::ResultsDir;
 use super::plan::Plan;
-use super::reduce::{complete, header, ReduceSummary};
+use super::reduce_units::{
+    complete, read_for_merge, results_header, same_coefficients, ReduceSummary,
+};
 use super::SweepError;
 use crate::basins::{continue_ids, merge_blocks, BasinMap, Starts};
 use crate::config::BasinsConfig;
@@ -27,33 +29,18 @@ pub(super) fn reduce_basins(
     partial: bool,
     path: PathBuf,
 ) -> Result<ReduceSummary, SweepError> {
-    let mut w = ResultsWriter::create(&path, header(plan))?;
+    let mut w = ResultsWriter::create(&path, results_header(plan))?;
     let mut blocks: Blocks = vec![vec![Vec::new(); plan.n_omega()]; plan.grid.len()];
     let mut skipped = Vec::new();
     for (u, unit) in plan.units.iter().enumerate() {
-        let chunk = match dir.read_unit(plan, u) {
+        let chunk = match read_for_merge(dir, plan, u) {
             Ok(c) => c,
-            Err(e) => {
-                let exists = crate::io::chunk::chunk_path(&dir.chunks_dir(), u).exists();
-                skipped.push((
-                    u,
-                    if exists {
-                        e.to_string()
-                    } else {
-                        "no chunk".into()
-                    },
-                ));
+            Err(skip) => {
+                skipped.push(skip);
                 continue;
             }
         };
-        if let Some(c) = w.coefficients(unit.grid) {
-            if *c != chunk.coefficients {
-                return Err(SweepError::MixedCoefficients {
-                    grid: unit.grid,
-                    unit: u,
-                });
-            }
-        }
+        same_coefficients(&w, plan, u, &chunk)?;
         let maps = maps_of_columns(&chunk.columns).map_err(|message| IoError::Layout {
             path: crate::io::chunk::chunk_path(&dir.chunks_dir(), u)
                 .display()
