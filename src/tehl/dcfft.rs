@@ -13,13 +13,24 @@
 //! the pressure is zero on the boundary nodes (the solver's boundary condition), so no source
 //! is farther than n − 2 nodes from a target. Rows go through real-to-complex transforms
 //! (`realfft`), columns through complex ones (`rustfft`); only the nx × ny block that holds
-//! data is transformed. All buffers and plans are made in [`DcFft::new`]; a convolution
-//! allocates nothing.
+//! data is transformed. The row spectra go to and come from the column-major spectrum
+//! [`ROW_BLOCK`] rows at a time, so that each column is touched in runs of that many
+//! consecutive values, not one value per cache line. All buffers and plans are made in
+//! [`DcFft::new`]; a convolution allocates nothing.
 
 use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
 use std::sync::Arc;
+
+/// Rows transformed together before their spectra are moved into the column-major spectrum
+/// (and moved out together after the column transforms): 8 rows make runs of 128 bytes per
+/// column. Measured with perf on the isothermal validation circle: the convolution's own code
+/// (outside the FFTs) was 16 % of a 513² solve against 7 % of a 129² one, the spectrum of
+/// 1024 × 513 values not staying in the cache; with these blocks and each column's forward
+/// transform, kernel product and inverse done in one pass, the 513² solve went from 2.74 to
+/// 2.61 s (best of two, bit-identical).
+pub const ROW_BLOCK: usize = 8;
 
 /// f(x, y) = x ln(y + r) + y ln(x + r), r = √(x² + y²): the corner function of ∬ dx dy / r.
 /// Each product is zero when its factor x (or y) is; for a negative second argument the
@@ -67,6 +78,7 @@ pub struct DcFft {
     kernel: Vec<Complex<f64>>,
     /// Work: the data's spectrum, column-major `[fx][py]`.
     spec: Vec<Complex<f64>>,
+    /// Work: [`ROW_BLOCK`] rows of length px, and their spectra (fx each).
     row_real: Vec<f64>,
     row_spec: Vec<Complex<f64>>,
     scratch_rows: Vec<Complex<f64>>,
@@ -123,8 +135,8 @@ impl DcFft {
             inverse_cols,
             kernel: vec![Complex::default(); fx * py],
             spec: vec![Complex::default(); fx * py],
-            row_real: vec![0.0; px],
-            row_spec: vec![Complex::default(); fx],
+            row_real: vec![0.0; ROW_BLOCK * px],
+            row_spec: vec![Complex::default(); ROW_BLOCK * fx],
             scratch_rows,
             scratch_cols,
         }
@@ -135,75 +147,107 @@ impl DcFft {
     pub fn set_kernel(&mut self, hx: f64, hy: f64, scale: f64) {
         let (px, py) = (self.px, self.py);
         let wrap = |m: usize, p: usize| if m <= p / 2 { m as f64 } else { (p - m) as f64 };
-        for j in 0..py {
-            let n = wrap(j, py);
-            for i in 0..px {
-                self.row_real[i] = cell_coefficient(wrap(i, px), n, hx, hy);
+        for j0 in (0..py).step_by(ROW_BLOCK) {
+            let rows = ROW_BLOCK.min(py - j0);
+            for b in 0..rows {
+                let n = wrap(j0 + b, py);
+                for i in 0..px {
+                    self.row_real[b * px + i] = cell_coefficient(wrap(i, px), n, hx, hy);
+                }
             }
-            self.forward_row(j);
+            self.forward_rows_block(j0, rows);
         }
-        self.columns(true);
+        self.forward_columns();
         let scale = scale / (px * py) as f64;
         for (k, s) in self.kernel.iter_mut().zip(&self.spec) {
             *k = s * scale;
         }
     }
 
-    /// Real transform of `row_real` into column-major row j of `spec`.
-    fn forward_row(&mut self, j: usize) {
-        // the lengths are fixed at construction: the transform cannot fail
-        let _ = self.forward_rows.process_with_scratch(
-            &mut self.row_real,
-            &mut self.row_spec,
-            &mut self.scratch_rows,
-        );
-        for f in 0..self.fx {
-            self.spec[f * self.py + j] = self.row_spec[f];
+    /// Real transforms of the first `rows` rows of `row_real` into rows j0 … j0 + rows − 1 of
+    /// the column-major `spec`.
+    fn forward_rows_block(&mut self, j0: usize, rows: usize) {
+        let (px, fx, py) = (self.px, self.fx, self.py);
+        for b in 0..rows {
+            // the lengths are fixed at construction: the transform cannot fail
+            let _ = self.forward_rows.process_with_scratch(
+                &mut self.row_real[b * px..(b + 1) * px],
+                &mut self.row_spec[b * fx..(b + 1) * fx],
+                &mut self.scratch_rows,
+            );
+        }
+        for f in 0..fx {
+            let column = &mut self.spec[f * py + j0..f * py + j0 + rows];
+            for (b, v) in column.iter_mut().enumerate() {
+                *v = self.row_spec[b * fx + f];
+            }
         }
     }
 
-    /// Column transforms of `spec` (all fx columns of length py at once).
-    fn columns(&mut self, forward: bool) {
-        let plan = if forward {
-            &self.forward_cols
-        } else {
-            &self.inverse_cols
-        };
-        plan.process_with_scratch(&mut self.spec, &mut self.scratch_cols);
+    /// Rows j0 … j0 + rows − 1 of the column-major `spec` back through the inverse real
+    /// transforms, into the first `rows` rows of `row_real`.
+    fn inverse_rows_block(&mut self, j0: usize, rows: usize) {
+        let (px, fx, py) = (self.px, self.fx, self.py);
+        for f in 0..fx {
+            let column = &self.spec[f * py + j0..f * py + j0 + rows];
+            for (b, v) in column.iter().enumerate() {
+                self.row_spec[b * fx + f] = *v;
+            }
+        }
+        for b in 0..rows {
+            let spec = &mut self.row_spec[b * fx..(b + 1) * fx];
+            // a real signal's transform has real end bins; drop the round-off
+            spec[0].im = 0.0;
+            spec[fx - 1].im = 0.0;
+            let _ = self.inverse_rows.process_with_scratch(
+                spec,
+                &mut self.row_real[b * px..(b + 1) * px],
+                &mut self.scratch_rows,
+            );
+        }
+    }
+
+    /// Forward column transforms of `spec` (all fx columns of length py at once).
+    fn forward_columns(&mut self) {
+        self.forward_cols
+            .process_with_scratch(&mut self.spec, &mut self.scratch_cols);
     }
 
     /// out(i, j) = Σ K(i − k, j − l) src(k, l) for the nx × ny arrays `src`, `out`
     /// (`[j * nx + i]`), src zero on the boundary nodes.
     pub fn convolve(&mut self, src: &[f64], out: &mut [f64]) {
         let (nx, ny, px, py) = (self.nx, self.ny, self.px, self.py);
-        for j in 0..ny {
-            self.row_real[..nx].copy_from_slice(&src[j * nx..(j + 1) * nx]);
-            self.row_real[nx..].fill(0.0);
-            self.forward_row(j);
+        for j0 in (0..ny).step_by(ROW_BLOCK) {
+            let rows = ROW_BLOCK.min(ny - j0);
+            for b in 0..rows {
+                let row = &mut self.row_real[b * px..(b + 1) * px];
+                row[..nx].copy_from_slice(&src[(j0 + b) * nx..(j0 + b + 1) * nx]);
+                row[nx..].fill(0.0);
+            }
+            self.forward_rows_block(j0, rows);
         }
         for f in 0..self.fx {
             self.spec[f * py + ny..(f + 1) * py].fill(Complex::default());
         }
-        self.columns(true);
-        for (s, k) in self.spec.iter_mut().zip(&self.kernel) {
-            *s *= k;
-        }
-        self.columns(false);
-        for j in 0..ny {
-            for f in 0..self.fx {
-                self.row_spec[f] = self.spec[f * py + j];
+        // each column forward, times the kernel's, and back while it is in the cache
+        for f in 0..self.fx {
+            let column = &mut self.spec[f * py..(f + 1) * py];
+            self.forward_cols
+                .process_with_scratch(column, &mut self.scratch_cols);
+            for (s, k) in column.iter_mut().zip(&self.kernel[f * py..(f + 1) * py]) {
+                *s *= k;
             }
-            // a real signal's transform has real end bins; drop the round-off
-            self.row_spec[0].im = 0.0;
-            self.row_spec[self.fx - 1].im = 0.0;
-            let _ = self.inverse_rows.process_with_scratch(
-                &mut self.row_spec,
-                &mut self.row_real,
-                &mut self.scratch_rows,
-            );
-            out[j * nx..(j + 1) * nx].copy_from_slice(&self.row_real[..nx]);
+            self.inverse_cols
+                .process_with_scratch(column, &mut self.scratch_cols);
         }
-        debug_assert_eq!(px, self.row_real.len());
+        for j0 in (0..ny).step_by(ROW_BLOCK) {
+            let rows = ROW_BLOCK.min(ny - j0);
+            self.inverse_rows_block(j0, rows);
+            for b in 0..rows {
+                out[(j0 + b) * nx..(j0 + b + 1) * nx]
+                    .copy_from_slice(&self.row_real[b * px..b * px + nx]);
+            }
+        }
     }
 }
 
