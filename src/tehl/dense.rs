@@ -144,6 +144,54 @@ impl Tridiagonal {
     }
 }
 
+impl Tridiagonal {
+    /// [`Tridiagonal::solve`] for three right-hand sides at once (the same operations on
+    /// each, so each result is bit-identical to its own solve): the three recurrences run
+    /// side by side instead of one after another (the station's Woodbury step solves its two
+    /// rank vectors and its Newton right-hand side so: a cold 50 m/s line solve on 41 layers
+    /// 355–360 → 335–340 ms, best of 5, two runs, bit-identical).
+    pub fn solve3(&self, n: usize, b: [&mut [f64]; 3]) {
+        let [x, y, z] = b;
+        for i in 0..n.saturating_sub(1) {
+            let l = self.dl[i];
+            if self.swap[i] {
+                let t = x[i] - l * x[i + 1];
+                x[i] = x[i + 1];
+                x[i + 1] = t;
+                let t = y[i] - l * y[i + 1];
+                y[i] = y[i + 1];
+                y[i + 1] = t;
+                let t = z[i] - l * z[i + 1];
+                z[i] = z[i + 1];
+                z[i + 1] = t;
+            } else {
+                x[i + 1] -= l * x[i];
+                y[i + 1] -= l * y[i];
+                z[i + 1] -= l * z[i];
+            }
+        }
+        for i in (0..n).rev() {
+            let (mut u, mut v, mut w) = (x[i], y[i], z[i]);
+            if i + 1 < n {
+                let a = self.du[i];
+                u -= a * x[i + 1];
+                v -= a * y[i + 1];
+                w -= a * z[i + 1];
+            }
+            if i + 2 < n {
+                let a = self.du2[i];
+                u -= a * x[i + 2];
+                v -= a * y[i + 2];
+                w -= a * z[i + 2];
+            }
+            let d = self.d[i];
+            x[i] = u / d;
+            y[i] = v / d;
+            z[i] = w / d;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,6 +247,19 @@ mod tests {
             t.solve(n, &mut got);
             for (g, w) in got.iter().zip(&want) {
                 assert!((g - w).abs() < 1e-12 * (1.0 + w.abs()), "{n}: {g} vs {w}");
+            }
+            // three right-hand sides at once: each bit for bit its own solve
+            let rhs: [Vec<f64>; 3] = [
+                b0.clone(),
+                b0.iter().map(|v| -3.0 * v + 1.0).collect(),
+                (0..n).map(|i| (i as f64 * 0.7).cos()).collect(),
+            ];
+            let [mut x, mut y, mut z] = rhs.clone();
+            t.solve3(n, [&mut x[..], &mut y[..], &mut z[..]]);
+            for (together, alone) in [x, y, z].iter().zip(rhs) {
+                let mut alone = alone;
+                t.solve(n, &mut alone);
+                assert_eq!(*together, alone, "{n}");
             }
         }
     }

@@ -561,7 +561,7 @@ impl Thermal {
             self.step[k] = -self.res[k];
         }
         if self.woodbury_prepare() {
-            self.woodbury_apply(Buffer::Step);
+            self.woodbury_correct(Buffer::Step);
             for _ in 0..=WOODBURY_REFINEMENTS {
                 if !self.step[..nz].iter().all(|v| v.is_finite()) {
                     break;
@@ -586,8 +586,9 @@ impl Thermal {
         true
     }
 
-    /// Factor T into `tri_f`, Z = T⁻¹ [u1 u2] into `wz1`, `wz2` and the capacitance matrix
-    /// C = I + Vᵀ Z (V = [sb sc]) into `cap`; false if T or C is singular.
+    /// Factor T into `tri_f`, Z = T⁻¹ [u1 u2] into `wz1`, `wz2` (and T⁻¹ `step` in `step`,
+    /// all three in one pass) and the capacitance matrix C = I + Vᵀ Z (V = [sb sc]) into
+    /// `cap`; false if T or C is singular.
     fn woodbury_prepare(&mut self) -> bool {
         let nz = self.layers;
         self.tri_f.dl[..nz].copy_from_slice(&self.tri.dl[..nz]);
@@ -598,8 +599,10 @@ impl Thermal {
         }
         self.wz1[..nz].copy_from_slice(&self.ru1[..nz]);
         self.wz2[..nz].copy_from_slice(&self.ru2[..nz]);
-        self.tri_f.solve(nz, &mut self.wz1);
-        self.tri_f.solve(nz, &mut self.wz2);
+        self.tri_f.solve3(
+            nz,
+            [&mut self.wz1[..], &mut self.wz2[..], &mut self.step[..]],
+        );
         let (sb, sc) = (&self.sb[..nz], &self.sc[..nz]);
         let c = [
             1.0 + dot(sb, &self.wz1),
@@ -622,6 +625,17 @@ impl Thermal {
             Buffer::Defect => &mut self.wdef,
         };
         self.tri_f.solve(nz, buf);
+        self.woodbury_correct(which);
+    }
+
+    /// `buf` ← y − Z C⁻¹ Vᵀ y for `buf` = y = T⁻¹ b (the second half of
+    /// [`Self::woodbury_apply`]).
+    fn woodbury_correct(&mut self, which: Buffer) {
+        let nz = self.layers;
+        let buf = match which {
+            Buffer::Step => &mut self.step,
+            Buffer::Defect => &mut self.wdef,
+        };
         let (v1, v2) = (dot(&self.sb[..nz], buf), dot(&self.sc[..nz], buf));
         let a1 = self.cap[0] * v1 + self.cap[1] * v2;
         let a2 = self.cap[2] * v1 + self.cap[3] * v2;
