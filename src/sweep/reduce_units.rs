@@ -61,7 +61,7 @@ pub(super) fn same_coefficients(
 
 /// Ok when no unit was skipped, else the `Incomplete` error naming the first skipped units
 /// and why (a reduce without `--partial`).
-pub fn complete(
+pub(super) fn complete(
     dir: &ResultsDir,
     plan: &Plan,
     skipped: &[(usize, String)],

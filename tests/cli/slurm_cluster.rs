@@ -11,7 +11,10 @@ use crate::common::*;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-/// Four units (continuation, one branch) slow enough to cancel one while it runs.
+/// Four units (continuation, one branch) slow enough to cancel one while it runs: 20 000
+/// transient periods per Ω make a unit about 1.2 s (measured; at the default 200 a unit took
+/// 0.05 s, and a cancel sent when squeue showed the task running once came after it had
+/// written its chunk: CI failed with nothing missing).
 const CLUSTER_SWEEP: &str = r#"
 name = "cluster"
 [sweep]
@@ -21,6 +24,9 @@ omega_step = 0.1
 mode = "continuation"
 direction = "up"
 segment_len = 4
+[dynamics.record]
+transient_min_periods = 20000
+transient_max_periods = 20000
 "#;
 
 /// Six units (two Ω segments × three blocks of 12 initial conditions), each run to its end
