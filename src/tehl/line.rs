@@ -17,8 +17,9 @@
 //! in `line_coupling.rs`). A thermal warm start keeps the previous temperatures (off the
 //! previous domain, its nearest end's) and converges the pressures at them, not the
 //! isothermal film first (at 50 m/s that film's pressures threw the warm temperatures away:
-//! first updates of 100–300 K, measured; the follow-omega chain at 10 166 r/min 160 → 94 s). A direct solve that fails is retried on a finer film and by
-//! continuation in speed (`continuation.rs`). The film thickness is second order in the grid
+//! first updates of 100–300 K, measured; the follow-omega chain at 10 166 r/min 160 → 94 s).
+//! A direct solve that fails is retried on a finer film and by continuation in speed
+//! (`continuation.rs`). The film thickness is second order in the grid
 //! spacing on smooth parts of the solution; the measured order is in docs/tehl-line.md. The
 //! domain rule is in `grid.rs`.
 //!
