@@ -51,7 +51,7 @@ pub fn run(args: &BasinsArgs) -> anyhow::Result<()> {
     if !(args.omega.is_finite() && args.omega > 0.0) {
         bail!("--omega must be a positive number, got {}", args.omega);
     }
-    let loaded = args.sweep.load()?;
+    let loaded = args.sweep.load(crate::config::live::Reader::Basins)?;
     let Some(rule) = loaded.file.basins.clone() else {
         return Err(UsageError(format!(
             "{}: no [basins] table: add one (sweeps/README.md, [basins]) or give e.g. \

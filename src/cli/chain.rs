@@ -95,7 +95,7 @@ fn series_json(s: &crate::fourier::FourierSeries) -> FourierJson {
 
 /// `gearsweep chain --over-omega LO:HI:N`.
 fn over_omega(args: &ChainArgs, range: &str) -> anyhow::Result<()> {
-    let loaded = args.sweep.load()?;
+    let loaded = args.sweep.load(crate::config::live::Reader::Chain)?;
     let sweep = &loaded.file;
     let parts: Vec<&str> = range.split(':').collect();
     let bad = || anyhow::anyhow!("--over-omega: expected LO:HI:N, got {range:?}");
@@ -178,7 +178,7 @@ pub fn run(args: &ChainArgs) -> anyhow::Result<()> {
         return over_omega(args, range);
     }
     let start = Instant::now();
-    let loaded = args.sweep.load()?;
+    let loaded = args.sweep.load(crate::config::live::Reader::Chain)?;
     let sweep = &loaded.file;
     let variant = args
         .variant

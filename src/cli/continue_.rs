@@ -184,7 +184,7 @@ pub fn run(args: &ContinueArgs) -> anyhow::Result<()> {
     if !(args.ds.is_finite() && args.ds > 0.0) {
         return Err(UsageError(format!("--ds must be positive, got {}", args.ds)).into());
     }
-    let loaded = args.sweep.load()?;
+    let loaded = args.sweep.load(crate::config::live::Reader::Continue)?;
     let file = &loaded.file;
     if args.param.is_none() && crate::sweep::worker::follows_omega(file) {
         return Err(UsageError("continuation in Omega needs fixed coefficients; chain.speed = \"follow-omega\" is not supported (use --param, or chain.speed = \"fixed\")".into()).into());

@@ -19,7 +19,7 @@ pub struct MeshArgs {
 
 /// Run `gearsweep mesh`.
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
-    let loaded = args.sweep.load()?;
+    let loaded = args.sweep.load(crate::config::live::Reader::Mesh)?;
     let report = crate::gear::MeshReport::new(&loaded.file)?;
     if let Some(png) = &args.plot {
         crate::plot::mesh::draw(&report, png)?;

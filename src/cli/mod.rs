@@ -92,6 +92,25 @@ impl SweepFileArgs {
     pub fn load(&self) -> anyhow::Result<crate::config::Loaded> {
         Ok(crate::config::load(&self.file, &self.set)?)
     }
+
+    /// Load and plan the file for a command that computes every grid point (`sweep`, `plan`,
+    /// `slurm submit`), refusing a `--set` or grid axis that changes nothing and two grid
+    /// points that are the same computation (`config::live`); the notes go to stderr.
+    pub fn plan(&self) -> anyhow::Result<(crate::config::Loaded, crate::sweep::Plan)> {
+        use crate::config::live::{check, GridUse, Reader};
+        let loaded = self.load()?;
+        let plan = crate::sweep::Plan::new(&loaded)?;
+        let points: Vec<_> = plan.grid.iter().map(|g| &g.sweep).collect();
+        notes(check(&loaded, &points, Reader::Sweep, GridUse::Every)?);
+        Ok((loaded, plan))
+    }
+}
+
+/// Print the notes of `config::live::check` on stderr.
+fn notes(lines: Vec<String>) {
+    for line in lines {
+        eprintln!("{line}");
+    }
 }
 
 /// A sweep file for a command that works on one grid point (`mesh`, `orbit`, `chain`): the
@@ -107,15 +126,21 @@ pub struct OnePointArgs {
 }
 
 impl OnePointArgs {
-    /// Load the file; its `file` is the chosen grid point's validated sweep.
-    pub fn load(&self) -> anyhow::Result<crate::config::Loaded> {
+    /// Load the file for `reader`; its `file` is the chosen grid point's validated sweep. A
+    /// `--set` that changes nothing there is refused, inert keys of the file are noted on
+    /// stderr (`config::live`).
+    pub fn load(
+        &self,
+        reader: crate::config::live::Reader,
+    ) -> anyhow::Result<crate::config::Loaded> {
+        use crate::config::live::{check, GridUse};
         let mut loaded = self.sweep.load()?;
-        if loaded.file.grid.is_empty() && self.point.is_none() {
-            return Ok(loaded);
+        if !loaded.file.grid.is_empty() || self.point.is_some() {
+            let plan = crate::sweep::Plan::new(&loaded)?;
+            let g = pick_point(&plan, self.point.as_deref())?;
+            loaded.file = plan.grid[g].sweep.clone();
         }
-        let plan = crate::sweep::Plan::new(&loaded)?;
-        let g = pick_point(&plan, self.point.as_deref())?;
-        loaded.file = plan.grid[g].sweep.clone();
+        notes(check(&loaded, &[&loaded.file], reader, GridUse::One)?);
         Ok(loaded)
     }
 }

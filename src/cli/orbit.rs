@@ -88,7 +88,7 @@ pub fn run(args: &OrbitArgs) -> anyhow::Result<()> {
     if !(args.omega.is_finite() && args.omega > 0.0) {
         bail!("--omega must be a positive number, got {}", args.omega);
     }
-    let loaded = args.sweep.load()?;
+    let loaded = args.sweep.load(crate::config::live::Reader::Orbit)?;
     let dyn_cfg = &loaded.file.dynamics;
     let cache = std::path::PathBuf::from("results")
         .join(&loaded.file.name)

@@ -1,7 +1,6 @@
 //! `gearsweep plan FILE [--json]`: the work units of a sweep, from the file alone.
 
 use super::{print_json, SweepFileArgs};
-use crate::sweep::Plan;
 use clap::Args;
 
 /// Arguments of `gearsweep plan`.
@@ -16,8 +15,7 @@ pub struct PlanArgs {
 
 /// Run `gearsweep plan`.
 pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
-    let loaded = args.sweep.load()?;
-    let plan = Plan::new(&loaded)?;
+    let (loaded, plan) = args.sweep.plan()?;
     let note = loaded.file.sweep.grid_note();
     if args.json {
         let units: Vec<serde_json::Value> = plan

@@ -99,7 +99,7 @@ impl JobArgs {
 pub fn run(args: &SlurmArgs) -> anyhow::Result<()> {
     match &args.command {
         SlurmCommand::Submit(a) => {
-            let plan = Plan::new(&a.sweep.load()?)?;
+            let (_, plan) = a.sweep.plan()?;
             let dir = ResultsDir::new(&super::sweep::out_dir(&a.out, &plan.name));
             let dir = super::results_dir(&std::path::absolute(&dir.root)?);
             let opts = PrepareOptions {

@@ -2,7 +2,7 @@
 //! progress bar, reduce, plot.
 
 use super::SweepFileArgs;
-use crate::sweep::{self, reduce, Plan, PrepareOptions, Progress, RunOptions};
+use crate::sweep::{self, reduce, PrepareOptions, Progress, RunOptions};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -44,8 +44,7 @@ pub(crate) fn out_dir(out: &Option<PathBuf>, name: &str) -> PathBuf {
 
 /// Run `gearsweep sweep`.
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
-    let loaded = args.sweep.load()?;
-    let plan = Plan::new(&loaded)?;
+    let (loaded, plan) = args.sweep.plan()?;
     if let Some(n) = loaded.file.sweep.grid_note() {
         eprintln!("note: {n}");
     }

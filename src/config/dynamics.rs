@@ -276,7 +276,7 @@ pub struct RecordConfig {
     pub near_critical_margin: f64,
     /// Record the dynamic load factor, the flash temperature under the dynamic mesh load and
     /// the scuffing safety factor per Ω (MODEL.md §13; `[flash]`; default false). Needs
-    /// `chain.speed = "fixed"`: the film table is solved at the operating speed.
+    /// `chain.speed = "sweep"`: the film table is solved at the operating speed.
     pub flash: bool,
 }
 

@@ -11,6 +11,7 @@ mod chain;
 mod dynamics;
 mod flash;
 mod gear;
+pub mod live;
 mod lubricant;
 mod sweep;
 mod tehl;
@@ -138,6 +139,34 @@ pub enum ConfigError {
         /// What is wrong.
         message: String,
     },
+    /// A `--set` or a grid axis on a key that changes nothing in this command under the rest
+    /// of the configuration ([`live`]).
+    #[error("{file}: {given} {message}")]
+    Inert {
+        /// File path.
+        file: String,
+        /// `--set` or `the grid axis`.
+        given: &'static str,
+        /// Dotted key.
+        key: String,
+        /// The keys that make it inert (comma-separated; empty when no setting makes it live
+        /// in this command).
+        because_of: String,
+        /// Why, and the remedy.
+        message: String,
+    },
+    /// Two grid points that are the same computation ([`live`]).
+    #[error("{file}: grid points {first} and {second} are the same computation: {reason}")]
+    SameGridPoints {
+        /// File path.
+        file: String,
+        /// The first point's index.
+        first: usize,
+        /// The second point's index.
+        second: usize,
+        /// The keys they differ in and why those change nothing.
+        reason: String,
+    },
 }
 
 /// A value outside its allowed range, found by validation: the key and what is wrong.
@@ -225,7 +254,7 @@ impl SweepFile {
         if self.dynamics.record.flash && self.chain.speed == ChainSpeed::FollowOmega {
             return Err(Invalid::new(
                 "dynamics.record.flash",
-                "needs chain.speed = \"fixed\": the flash temperature's film table is solved at \
+                "needs chain.speed = \"sweep\": the flash temperature's film table is solved at \
                  the operating speed (operating.speed_rpm), not at every Ω's",
             ));
         }

@@ -16,7 +16,7 @@
 //! temperature. Samples outside the table are counted (`outside_fraction`).
 //!
 //! The film is that of the operating speed (`operating.speed_rpm`): Ω sets the dynamics, and
-//! the table is not re-solved per Ω (`chain.speed = "fixed"` is required).
+//! the table is not re-solved per Ω (`chain.speed = "sweep"` is required).
 //!
 //! Scuffing (Blok's postulate, as the flash-temperature method of ISO/TR 13989-1 uses it):
 //! the peak contact temperature T_c = T0 + `bulk_rise_k` + max ΔT against the oil's scuffing

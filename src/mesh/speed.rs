@@ -28,7 +28,7 @@ pub fn rpm_at(omega: f64, omega_n_rad_per_s: f64, z1: u32) -> f64 {
 
 /// The coefficients of a grid point as a function of Ω: the one way the sweep, `orbit`,
 /// `continue` and the report's refinement runs obtain them, so that all four see the same
-/// model at the same Ω. Fixed coefficients (`chain.speed = "fixed"`, or explicit/tooth-only
+/// model at the same Ω. Fixed coefficients (`chain.speed = "sweep"`, or explicit/tooth-only
 /// stiffness) are the same at every Ω; with `chain.speed = "follow-omega"` they are the
 /// Chebyshev table of the chain over the sweep's own Ω range (`sweep.omega_min` …
 /// `omega_max`, `chain.speed_nodes` speeds), interpolated at Ω, and an Ω outside that range is

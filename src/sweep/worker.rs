@@ -38,7 +38,8 @@ impl<'a> GridModel<'a> {
         let table = OmegaCoefficients::new(sweep, Some(cache_dir))?;
         // every Ω of the sweep lies in the table's range: orbit() cannot leave it
         let coefficients = table.stored((sweep.sweep.omega_min, sweep.sweep.omega_max))?;
-        let flash = if sweep.dynamics.record.flash {
+        // a basin sweep records no flash temperature: its table is not solved
+        let flash = if sweep.dynamics.record.flash && sweep.basins.is_none() {
             Some(crate::mesh::cache::flash_cached(Some(cache_dir), sweep)?.0)
         } else {
             None

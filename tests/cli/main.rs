@@ -18,6 +18,7 @@ mod flash;
 mod fuzz_sweep_files;
 mod golden_classes;
 mod golden_results;
+mod live_keys;
 mod orbit_cli;
 mod readme;
 mod reliability;
