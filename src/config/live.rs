@@ -600,6 +600,8 @@ pub struct Inert {
     /// The keys that make it inert (a requirement's key), empty when no value of another key
     /// makes it live in this command.
     pub because_of: Vec<String>,
+    /// Their values here, as a file writes them (`dynamics.coefficients = "tooth-only"`).
+    pub found: Vec<String>,
     /// Why, one clause per rule that does not hold.
     pub cause: String,
     /// What makes it live, when something in this command can.
@@ -642,6 +644,7 @@ pub fn inert_in(tree: &toml::Table, reader: Reader, key: &str) -> Option<Inert> 
     }
     let mut causes = Vec::new();
     let mut because_of = Vec::new();
+    let mut all_found: Vec<String> = Vec::new();
     let mut remedies = Vec::new();
     let mut never = false;
     for rule in &failing {
@@ -672,6 +675,11 @@ pub fn inert_in(tree: &toml::Table, reader: Reader, key: &str) -> Option<Inert> 
                 }
             }
         }
+        for f in &found {
+            if !all_found.contains(f) {
+                all_found.push(f.clone());
+            }
+        }
         causes.push(format!(
             "here {}, and it is read only with {} ({})",
             found.join(", "),
@@ -695,6 +703,7 @@ pub fn inert_in(tree: &toml::Table, reader: Reader, key: &str) -> Option<Inert> 
         key: key.to_string(),
         reader,
         because_of,
+        found: all_found,
         cause: causes.join("; "),
         remedy: (!never).then(|| remedies.join(" and ")),
     })
@@ -811,33 +820,37 @@ fn inert_error(file: &str, given: &'static str, why: Inert) -> ConfigError {
     }
 }
 
-/// The notes for inert keys written in the file: one line per cause.
+/// The note for inert keys written in the file: one line, the keys and the values that make
+/// them inert (a `--set` of one gives the whole reason).
 fn notes(file: &str, trees: &[toml::Table], reader: Reader, written: &[String]) -> Vec<String> {
-    let mut groups: Vec<(String, Vec<String>)> = Vec::new();
+    let mut keys = Vec::new();
+    let mut found: Vec<String> = Vec::new();
     for key in written {
         let Some(why) = inert_everywhere(trees, reader, key) else {
             continue;
         };
-        let tail = why.to_string();
-        let tail = tail
-            .split_once(": ")
-            .map_or(tail.clone(), |(_, t)| t.to_string());
-        match groups.iter_mut().find(|(c, _)| *c == tail) {
-            Some((_, keys)) => keys.push(key.clone()),
-            None => groups.push((tail, vec![key.clone()])),
+        keys.push(key.clone());
+        for f in why.found {
+            if !found.contains(&f) {
+                found.push(f);
+            }
         }
     }
-    groups
-        .into_iter()
-        .map(|(cause, keys)| {
-            let verb = if keys.len() == 1 { "changes" } else { "change" };
-            format!(
-                "note: {file}: {} {verb} nothing in `{}`: {cause}",
-                condensed(&keys),
-                reader.command()
-            )
-        })
-        .collect()
+    if keys.is_empty() {
+        return Vec::new();
+    }
+    let verb = if keys.len() == 1 { "changes" } else { "change" };
+    let with = if found.is_empty() {
+        String::new()
+    } else {
+        format!(" with {}", found.join(", "))
+    };
+    vec![format!(
+        "note: {file}: {} {verb} nothing in `{}`{with} (sweeps/README.md, When a key is live; \
+         a --set of one says why)",
+        condensed(&keys),
+        reader.command()
+    )]
 }
 
 /// Keys for a note: a table's keys as `n keys of [table]` when there are more than three.

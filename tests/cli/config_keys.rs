@@ -48,8 +48,11 @@ fn documented_keys() -> BTreeSet<String> {
     let mut table = String::new();
     for line in text.lines() {
         if line.starts_with('#') {
-            if let (Some(a), Some(b)) = (line.find("`["), line.find("]`")) {
-                table = line[a + 2..b].to_string();
+            table = match (line.find("`["), line.find("]`")) {
+                (Some(a), Some(b)) => line[a + 2..b].to_string(),
+                _ => String::new(),
+            };
+            if !table.is_empty() {
                 out.insert(table.clone());
             }
             continue;
@@ -259,6 +262,7 @@ fn documented_rows() -> Vec<(String, String, String)> {
                 (Some(a), Some(b)) => line[a + 2..b].to_string(),
                 _ => String::new(),
             };
+            in_keys = false; // a section's own table says whether it lists keys
             continue;
         }
         let cells: Vec<&str> = line.split('|').map(str::trim).collect();

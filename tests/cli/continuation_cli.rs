@@ -93,7 +93,9 @@ fn continue_errors_are_one_line() {
             .unwrap();
         assert!(!out.status.success(), "{args:?}");
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        // the note on the seed file's inert keys, then the error
+        let lines = err.lines().filter(|l| !l.starts_with("note: ")).count();
+        assert_eq!(lines, 1, "{err}");
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }

@@ -83,7 +83,7 @@ fn flash_recording_needs_a_fixed_chain_speed() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("dynamics.record.flash") && err.contains("fixed"),
+        err.contains("dynamics.record.flash") && err.contains("chain.speed = \"sweep\""),
         "{err}"
     );
 }

@@ -528,3 +528,55 @@ fn an_inert_key_in_the_file_is_a_note() {
         "{err}"
     );
 }
+
+/// sweeps/README.md's "When a key is live" names every key and table of the rules, so that a
+/// rule cannot be added or renamed without its line.
+#[test]
+fn the_sweep_files_readme_names_every_key_of_the_rules() {
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/README.md"))
+            .unwrap();
+    let section = &doc[doc.find("## When a key is live").expect("the section")..];
+    for rule in live::RULES {
+        for p in rule.keys.iter().chain(rule.except).filter(|p| **p != "*") {
+            let table = p.strip_suffix('.').map(|t| format!("`[{t}]`"));
+            assert!(
+                section.contains(&format!("`{p}`")) || table.is_some_and(|t| section.contains(&t)),
+                "sweeps/README.md, When a key is live, does not name {p}"
+            );
+        }
+    }
+}
+
+/// The chain with an oil film (isothermal: the cheaper film), the point contact solved at its
+/// critical points, the film's own traction, a Newtonian oil with derived Roelands indices.
+const FILM_CHAIN: &[(&str, &str)] = &[
+    ("dynamics.coefficients", "\"chain\""),
+    ("chain.variant", "\"isothermal\""),
+    ("chain.contact", "\"point\""),
+    ("friction.model", "\"film\""),
+    ("lubricant.rheology", "\"newtonian\""),
+    ("lubricant.derive_roelands", "true"),
+];
+
+/// Tooth-only dynamics with the flash temperature recorded: the thermal film table.
+const FLASH_RECORD: &[(&str, &str)] = &[("dynamics.record.flash", "true")];
+
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn the_film_chain_reads_the_oil_but_not_the_point_contact_nor_what_its_laws_switch_off() {
+    inert_keys_change_nothing(Reader::Orbit, FILM_CHAIN, 50);
+    live_key_changes_it(Reader::Orbit, FILM_CHAIN, "lubricant.eta0_pa_s", "0.1");
+    live_key_changes_it(Reader::Orbit, FILM_CHAIN, "chain.table_load_nodes", "4");
+    inert_keys_change_nothing(Reader::Chain, FILM_CHAIN, 50);
+    live_key_changes_it(Reader::Chain, FILM_CHAIN, "tehl.point.nodes", "65");
+    live_key_changes_it(Reader::Chain, FILM_CHAIN, "dynamics.f_a", "0.2");
+}
+
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn a_flash_record_reads_the_thermal_film_and_flash_but_not_the_friction_nor_the_variant() {
+    inert_keys_change_nothing(Reader::Sweep, FLASH_RECORD, 40);
+    live_key_changes_it(Reader::Sweep, FLASH_RECORD, "flash.bulk_rise_k", "10.0");
+    live_key_changes_it(Reader::Sweep, FLASH_RECORD, "lubricant.t0_k", "313.0");
+}
