@@ -13,7 +13,7 @@ use crate::tehl::{
 };
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Arguments of `gearsweep tehl`.
@@ -177,19 +177,18 @@ pub fn run(args: &TehlArgs) -> anyhow::Result<()> {
     }
 }
 
-/// The sweep file `file` (or the defaults) with the overrides `set` applied.
+/// The sweep file `file` (or the defaults) with the overrides `set` applied; a `--set` of a
+/// key `tehl` does not read is refused, the file's are noted (`config::live`).
 fn load_configuration(file: &Option<PathBuf>, set: &[String]) -> anyhow::Result<SweepFile> {
-    match file {
-        Some(path) => Ok(config::load(path, set)?.file),
-        None => {
-            let mut tree = toml::Table::new();
-            tree.insert("name".into(), toml::Value::String("tehl".into()));
-            for spec in set {
-                config::apply_override(&mut tree, spec)?;
-            }
-            Ok(config::from_tree("<defaults>", tree)?)
-        }
+    use config::live::{check, GridUse, Reader};
+    let loaded = match file {
+        Some(path) => config::load(path, set)?,
+        None => config::load_text(Path::new("<defaults>"), "name = \"tehl\"\n".into(), set)?,
+    };
+    for note in check(&loaded, &[&loaded.file], Reader::Tehl, GridUse::One)? {
+        eprintln!("{note}");
     }
+    Ok(loaded.file)
 }
 
 /// `LO:HI:N` into (lo, hi, n).

@@ -580,3 +580,38 @@ fn a_flash_record_reads_the_thermal_film_and_flash_but_not_the_friction_nor_the_
     live_key_changes_it(Reader::Sweep, FLASH_RECORD, "flash.bulk_rise_k", "10.0");
     live_key_changes_it(Reader::Sweep, FLASH_RECORD, "lubricant.t0_k", "313.0");
 }
+
+/// `gearsweep tehl line FILE` on a configuration and on it with every key the table calls
+/// inert for `tehl` moved: the same solve to the last bit (its wall time aside).
+#[test]
+fn tehl_reads_the_oil_the_solids_and_the_solver_only() {
+    let tmp = tempfile::tempdir().unwrap();
+    let line = |tree: &toml::Table, name: &str| {
+        let file = write_file(tmp.path(), name, &toml::to_string(tree).unwrap());
+        let o = run_ok(&[
+            "tehl",
+            "line",
+            &file,
+            "--load-n-per-mm",
+            "531",
+            "--radius-mm",
+            "27.9",
+            "--ue",
+            "3",
+            "--us",
+            "0.5",
+            "--json",
+        ]);
+        let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("wall_ms");
+        v.to_string()
+    };
+    let base = config(TOOTH_ONLY);
+    let (moved_tree, moved) = perturbed(&base, Reader::Tehl);
+    assert!(moved.len() > 80, "{}: {moved:?}", moved.len());
+    let base_tree = live::resolved_tree(&validated(&base));
+    assert_eq!(line(&base_tree, "a.toml"), line(&moved_tree, "b.toml"));
+    let mut thinner = base_tree.clone();
+    config::set_dotted(&mut thinner, "lubricant.eta0_pa_s", toml::Value::Float(0.1)).unwrap();
+    assert_ne!(line(&base_tree, "a.toml"), line(&thinner, "c.toml"));
+}
