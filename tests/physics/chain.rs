@@ -226,11 +226,21 @@ fn the_cache_hits_on_a_second_run_and_misses_after_a_change() {
         json(&["--set", "operating.torque_nm=4000"])["cache"],
         "miss"
     );
-    assert_eq!(
-        json(&["--set", "dynamics.f_m=0.2"])["cache"],
-        "hit",
-        "dynamics keys are not chain inputs"
+    // dynamics keys are not chain inputs: written in the file they leave the cache's key
+    // alone; given with --set the chain command refuses them (config::live)
+    let other = write_file(
+        tmp.path(),
+        "d.toml",
+        "name = \"c\"\n[chain]\nvariant = \"isothermal\"\n[dynamics]\nf_m = 0.2\n",
     );
+    let args = ["chain", &other, "--json", "--out", cache.to_str().unwrap()];
+    let hit: serde_json::Value = serde_json::from_slice(&run_ok(&args).stdout).unwrap();
+    assert_eq!(hit["cache"], "hit", "dynamics keys are not chain inputs");
+    let refused = gearsweep()
+        .args(["chain", &file, "--set", "dynamics.f_m=0.2"])
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
 }
 
 #[test]
