@@ -504,7 +504,7 @@ impl Rule {
 }
 
 /// The value of a dotted key in a tree.
-fn lookup<'a>(tree: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+pub fn lookup<'a>(tree: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
     let mut parts = key.split('.');
     let mut cur = tree.get(parts.next()?)?;
     for p in parts {
@@ -630,28 +630,64 @@ pub fn inert_in(tree: &toml::Table, reader: Reader, key: &str) -> Option<Inert> 
     if ALWAYS_LIVE.contains(&key) {
         return None;
     }
-    let failing: Vec<&Rule> = RULES
+    let failing: Vec<Failed> = RULES
         .iter()
         .filter(|r| r.applies(reader, key))
-        .filter(|r| {
-            !r.live_when
-                .iter()
-                .any(|c| c.iter().all(|q| q.holds(tree, key)))
-        })
+        .filter_map(|r| Failed::of(r, tree, key))
         .collect();
     if failing.is_empty() {
         return None;
     }
-    let mut causes = Vec::new();
-    let mut because_of = Vec::new();
-    let mut all_found: Vec<String> = Vec::new();
+    let mut inert = Inert {
+        key: key.to_string(),
+        reader,
+        because_of: Vec::new(),
+        found: Vec::new(),
+        cause: String::new(),
+        remedy: None,
+    };
     let mut remedies = Vec::new();
-    let mut never = false;
-    for rule in &failing {
+    for f in &failing {
+        for (k, v) in &f.found {
+            push_new(&mut inert.because_of, k.to_string());
+            push_new(&mut inert.found, v.clone());
+        }
+        remedies.extend(f.remedy.clone());
+    }
+    let causes: Vec<&str> = failing.iter().map(|f| f.cause.as_str()).collect();
+    inert.cause = causes.join("; ");
+    let never = failing.iter().any(|f| f.remedy.is_none());
+    inert.remedy = (!never).then(|| remedies.join(" and "));
+    Some(inert)
+}
+
+fn push_new(list: &mut Vec<String>, item: String) {
+    if !list.contains(&item) {
+        list.push(item);
+    }
+}
+
+/// A rule that does not hold for a key: why, the requirements that fail with their values
+/// here, and the change that makes it hold (none for a rule without clauses).
+struct Failed {
+    cause: String,
+    found: Vec<(&'static str, String)>,
+    remedy: Option<String>,
+}
+
+impl Failed {
+    /// `rule` asked about `key` at `tree`, when it does not hold.
+    fn of(rule: &Rule, tree: &toml::Table, key: &str) -> Option<Failed> {
+        let holds = |q: &Req| q.holds(tree, key);
+        if rule.live_when.iter().any(|c| c.iter().all(holds)) {
+            return None;
+        }
         if rule.live_when.is_empty() {
-            never = true;
-            causes.push(rule.why.to_string());
-            continue;
+            return Some(Failed {
+                cause: rule.why.to_string(),
+                found: Vec::new(),
+                remedy: None,
+            });
         }
         let when: Vec<String> = rule
             .live_when
@@ -663,50 +699,36 @@ pub fn inert_in(tree: &toml::Table, reader: Reader, key: &str) -> Option<Inert> 
                     .join(" and ")
             })
             .collect();
-        let mut found = Vec::new();
+        let mut found: Vec<(&'static str, String)> = Vec::new();
         for q in rule.live_when.iter().flat_map(|c| c.iter()) {
-            if !q.holds(tree, key) {
-                let f = q.found(tree, key);
-                if !found.contains(&f) {
-                    found.push(f);
-                }
-                if !because_of.iter().any(|k| k == q.key) {
-                    because_of.push(q.key.to_string());
-                }
+            let f = (q.key, q.found(tree, key));
+            if !holds(q) && !found.contains(&f) {
+                found.push(f);
             }
         }
-        for f in &found {
-            if !all_found.contains(f) {
-                all_found.push(f.clone());
-            }
-        }
-        causes.push(format!(
-            "here {}, and it is read only with {} ({})",
-            found.join(", "),
-            when.join(", or "),
-            rule.why
-        ));
+        let here: Vec<&str> = found.iter().map(|(_, v)| v.as_str()).collect();
         // the clause that needs the fewest changes
         let easiest = rule
             .live_when
             .iter()
-            .min_by_key(|c| c.iter().filter(|q| !q.holds(tree, key)).count())
+            .min_by_key(|c| c.iter().filter(|q| !holds(q)).count())
             .expect("a conditional rule has a clause");
         let fix: Vec<String> = easiest
             .iter()
-            .filter(|q| !q.holds(tree, key))
+            .filter(|q| !holds(q))
             .map(|q| q.remedy(key))
             .collect();
-        remedies.push(fix.join(" and "));
+        Some(Failed {
+            cause: format!(
+                "here {}, and it is read only with {} ({})",
+                here.join(", "),
+                when.join(", or "),
+                rule.why
+            ),
+            found,
+            remedy: Some(fix.join(" and ")),
+        })
     }
-    Some(Inert {
-        key: key.to_string(),
-        reader,
-        because_of,
-        found: all_found,
-        cause: causes.join("; "),
-        remedy: (!never).then(|| remedies.join(" and ")),
-    })
 }
 
 /// A validated sweep as the TOML tree the rules read (defaults filled in, options that are
@@ -764,25 +786,10 @@ pub fn check(
 ) -> Result<Vec<String>, ConfigError> {
     let file = loaded.path.display().to_string();
     let trees: Vec<toml::Table> = points.iter().map(|p| resolved_tree(p)).collect();
-    let mut set_keys = Vec::new();
-    for spec in &loaded.overrides {
-        let Some((key, raw)) = spec.split_once('=') else {
-            continue;
-        };
-        let key = key.trim();
-        if key == "grid" || key.starts_with("grid.") {
-            continue; // an axis: checked with the file's axes
-        }
-        let mut leaves = Vec::new();
-        match super::parse_value(raw.trim()) {
-            toml::Value::Table(t) if !t.is_empty() => leaf_keys(&t, key, &mut leaves),
-            _ => leaves.push(key.to_string()),
-        }
-        for leaf in leaves {
-            if let Some(why) = inert_everywhere(&trees, reader, &leaf) {
-                return Err(inert_error(&file, "--set", why));
-            }
-            set_keys.push(leaf);
+    let set_keys = set_leaves(&loaded.overrides);
+    for key in &set_keys {
+        if let Some(why) = inert_everywhere(&trees, reader, key) {
+            return Err(inert_error(&file, "--set", why));
         }
     }
     let axes: Vec<String> = loaded
@@ -810,13 +817,31 @@ pub fn check(
     Ok(notes(&file, &trees, reader, &written))
 }
 
+/// The leaf keys `--set` overrides give (a table value is its leaves), grid axes aside: they
+/// are checked with the file's.
+fn set_leaves(overrides: &[String]) -> Vec<String> {
+    let mut leaves = Vec::new();
+    for spec in overrides {
+        let Some((key, raw)) = spec.split_once('=') else {
+            continue;
+        };
+        let key = key.trim();
+        if key == "grid" || key.starts_with("grid.") {
+            continue;
+        }
+        match super::parse_value(raw.trim()) {
+            toml::Value::Table(t) if !t.is_empty() => leaf_keys(&t, key, &mut leaves),
+            _ => leaves.push(key.to_string()),
+        }
+    }
+    leaves
+}
+
 fn inert_error(file: &str, given: &'static str, why: Inert) -> ConfigError {
     ConfigError::Inert {
         file: file.to_string(),
         given,
-        key: why.key.clone(),
-        because_of: why.because_of.join(", "),
-        message: why.to_string(),
+        why: Box::new(why),
     }
 }
 

@@ -141,19 +141,14 @@ pub enum ConfigError {
     },
     /// A `--set` or a grid axis on a key that changes nothing in this command under the rest
     /// of the configuration ([`live`]).
-    #[error("{file}: {given} {message}")]
+    #[error("{file}: {given} {why}")]
     Inert {
         /// File path.
         file: String,
         /// `--set` or `the grid axis`.
         given: &'static str,
-        /// Dotted key.
-        key: String,
-        /// The keys that make it inert (comma-separated; empty when no setting makes it live
-        /// in this command).
-        because_of: String,
-        /// Why, and the remedy.
-        message: String,
+        /// The key, the keys that make it inert, why, and the remedy (boxed: errors stay small).
+        why: Box<live::Inert>,
     },
     /// Two grid points that are the same computation ([`live`]).
     #[error("{file}: grid points {first} and {second} are the same computation: {reason}")]

@@ -146,14 +146,7 @@ fn perturbed(base: &toml::Table, reader: Reader) -> (toml::Table, Vec<String>) {
 }
 
 fn lookup<'a>(tree: &'a toml::Table, key: &str) -> &'a toml::Value {
-    let mut cur: Option<&toml::Value> = None;
-    for p in key.split('.') {
-        cur = match cur {
-            None => tree.get(p),
-            Some(v) => v.as_table().and_then(|t| t.get(p)),
-        };
-    }
-    cur.unwrap_or_else(|| panic!("no {key}"))
+    live::lookup(tree, key).unwrap_or_else(|| panic!("no {key}"))
 }
 
 const OMEGA: f64 = 1.5;
