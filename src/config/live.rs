@@ -166,7 +166,7 @@ const FILM_KEYS: &[&str] = &[
     "chain.table_tolerance",
     "chain.line_points",
 ];
-/// Keys of the point contact (MODEL.md §6) and the keys the rules treat on their own.
+/// Keys of the point contact (model §6) and the keys the rules treat on their own.
 const FILM_EXCEPT: &[&str] = &["tehl.point.", "tehl.thermal"];
 
 const COEFFS_WHY: &str = "the dynamics reads the oil film only through the chain's k̄, ḡ";

@@ -1,7 +1,7 @@
 //! The convergence and result map of the line-contact solver (`gearsweep tehl map --plot`):
 //! central film thickness, flash temperature, traction coefficient and iterations over the
 //! (u_e, SR) plane, u_e on a logarithmic axis, each as a colour map with its colour bar;
-//! contacts that failed are grey cells with a cross (MODEL.md §5).
+//! contacts that failed are grey cells with a cross (model §5).
 
 use super::tehl::{colour_bar_labelled, heat_colour};
 use super::{atomic_png, draw_err, PlotError, FONT};
@@ -110,11 +110,13 @@ fn draw_panel<DB: DrawingBackend>(
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(&err)?;
+    let ty = super::ticks(y0..y1);
     chart
         .configure_mesh()
         .x_desc("u_e / (m/s), logarithmic")
         .y_desc("slide-to-roll ratio SR")
-        .x_label_formatter(&|v| format!("{:.3}", 10f64.powf(*v)))
+        .x_label_formatter(&|v| super::log_tick(&10f64.powf(*v)))
+        .y_label_formatter(&ty)
         .label_style((FONT, super::TICK_SIZE))
         .axis_desc_style((FONT, super::LABEL_SIZE))
         .disable_mesh()

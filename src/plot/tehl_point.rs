@@ -1,4 +1,4 @@
-//! The point-contact TEHL figure (`gearsweep tehl point --plot`, MODEL.md §6): the pressure
+//! The point-contact TEHL figure (`gearsweep tehl point --plot`, model §6): the pressure
 //! "column" and the basin-shaped film as colour maps with contour lines, the flash
 //! temperature (highest surface temperature rise) as a map, and the centre-line profiles of
 //! pressure and film along x (y = 0) and across y (x = 0).
@@ -147,8 +147,11 @@ fn map_panel<DB: DrawingBackend>(
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(&err)?;
+    let (tx, ty) = super::chart_ticks(&chart);
     chart
         .configure_mesh()
+        .x_label_formatter(&tx)
+        .y_label_formatter(&ty)
         .x_desc("x / mm (rolling direction)")
         .y_desc("y / mm")
         .label_style((FONT, super::TICK_SIZE))

@@ -1,4 +1,4 @@
-//! What a line solve does when the direct one fails (MODEL.md §5), as methods of
+//! What a line solve does when the direct one fails (model §5), as methods of
 //! [`LineSolver`]: a finer film, then continuation in speed.
 //!
 //! First, for a thermal solve, the layer rule of `ladder.rs`: a contact whose thermal
@@ -42,11 +42,10 @@
 //! way when `tehl.continuation` is on; a continuation that does not reach the contact is
 //! [`TehlError::ContinuationFailed`], with the direct failure and the last one.
 
-use super::contact::LineContact;
 use super::ladder;
-use super::line::LineSolver;
-use super::lubricant::Lubricant;
+use super::solver::LineSolver;
 use super::{FilmSolution, TehlError};
+use crate::tehl::film::{LineContact, Lubricant};
 
 /// The slowest fraction of the target speeds a continuation starts from.
 pub const SMALLEST_FRACTION: f64 = 1.0 / 64.0;
