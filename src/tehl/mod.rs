@@ -19,6 +19,9 @@
 //! | `film/rheology.rs` | Newtonian / Ree–Eyring flow across the film: τ1, u(z), flux, Yang–Wen integrals | §5 |
 //! | `film/thermal.rs` | energy equation across the film (conservative finite volumes), Jaeger moving-source surface temperatures, heat budget | §5 |
 //! | `film/station.rs` | one station of the energy equation, solved implicitly with its dissipation | §5 |
+//! | `film/station_system.rs` | a station's system: frozen neighbours, the flow and dissipation at its temperatures, its rows and compact Jacobian | §5 |
+//! | `film/flow.rs` | the flow at the stations of one energy sweep: what a sweep reads, the buffers it borrows | §5 |
+//! | `film/station_step.rs` | a station's Newton and Levenberg–Marquardt steps: Woodbury on tridiagonal plus rank two, dense LU | — |
 //! | `film/coupling.rs` | the outer temperature iteration of both solvers: Anderson, damping restarts, the station and heat-budget guards, divergence vs runaway | §5, §6 |
 //! | `film/anderson.rs` | Anderson acceleration of the outer temperature iteration | — |
 //! | `film/dense.rs` | dense LU for the Newton steps | — |
@@ -31,6 +34,7 @@
 //! | `line/solver.rs` | [`LineSolver`]: the Newton iteration on the pressures; [`FilmSolution`] | §5, §7 |
 //! | `line/coupling.rs` | [`LineSolver`]'s side of the outer iteration: the energy sweep over the grid, Newton after each update | §5 |
 //! | `line/fallbacks.rs` | fallbacks of a failed solve: a finer film, a coarser grid, continuation in speed | §5 |
+//! | `line/attempt.rs` | where the fallbacks stand: the film that holds the solution, the update budget | §5 |
 //! | `line/ladder.rs` | [`film_ladder`]: the finer films a failed thermal film moves to (11 → 21 → 41), for the solver and the chain | §5 |
 //! | `line/error.rs` | [`TehlError`]: why a line solve failed | §5 |
 //! | `line/report.rs` | [`LineReport`]: a solve in engineering units next to the reference formulas | §5 |

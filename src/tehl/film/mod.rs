@@ -10,9 +10,12 @@ pub mod closed_form;
 mod contact;
 pub(super) mod coupling;
 pub(super) mod dense;
+pub mod flow;
 pub mod lubricant;
 pub mod rheology;
 mod station;
+mod station_step;
+mod station_system;
 mod summary;
 pub mod thermal;
 

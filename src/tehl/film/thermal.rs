@@ -56,10 +56,10 @@
 //! A surface slower than the Péclet number `solid_min_peclet` is treated as moving at it
 //! (assumption: the high-Péclet integral diverges as u_i → 0).
 
-use super::dense::Tridiagonal;
+use super::flow::SweepInput;
 use super::lubricant::Lubricant;
-use super::rheology::{Column, Law};
-use crate::config::{SolidTemperature, TehlConfig};
+use super::station::Station;
+use super::station_system::Place;
 
 /// Unit-spacing Jaeger cell coefficients: C(0) = 2√(1/2) (own half cell), C(m) =
 /// 2(√(m + 1/2) − √(m − 1/2)). Multiply by √Δ for a grid of spacing Δ (m).
@@ -128,197 +128,6 @@ pub fn layer_flux_coefficients(n: usize) -> Vec<f64> {
     c
 }
 
-/// What one temperature sweep needs, all SI, fields `[node * layers + layer]`.
-pub struct SweepInput<'a> {
-    /// Grid spacing in x, m.
-    pub dx_m: f64,
-    /// Film thickness at the nodes, m.
-    pub h_m: &'a [f64],
-    /// Pressure at the nodes, Pa.
-    pub p_pa: &'a [f64],
-    /// Pressure gradient at the nodes, Pa/m (start of each station's search).
-    pub g_pa_per_m: &'a [f64],
-    /// Poiseuille part q(g) − q(0) of each node's mass flux, kg/(m s), held fixed in the
-    /// station solves.
-    pub qp_kg_per_m_s: &'a [f64],
-    /// Velocity u(x, z) at the current temperatures (the neighbours' layer fluxes), m/s.
-    pub u: &'a [f64],
-    /// Density at the current temperatures, kg/m³.
-    pub rho: &'a [f64],
-    /// First station of the energy solve (the thermal inlet, ≥ 1): upstream of it the oil is
-    /// at T0.
-    pub first: usize,
-    /// Filled fraction φ of the gap at each node: 1 where the film is whole, Q_exit/Q(h)
-    /// downstream of the film exit (cavitation), dimensionless.
-    pub fill: &'a [f64],
-    /// Shear law.
-    pub law: Law,
-    /// Speed of surface 1 (z = 0), m/s.
-    pub u1: f64,
-    /// Speed of surface 2 (z = h), m/s.
-    pub u2: f64,
-    /// Hertz half-width a, m (for the Péclet floor).
-    pub a_m: f64,
-    /// Lowest Péclet number of a solid.
-    pub min_peclet: f64,
-    /// Hold both surfaces at T0 (`tehl.solid_temperature = "ambient"`, the inlet analyses'
-    /// assumption) instead of Jaeger's moving-source temperatures.
-    pub ambient_surfaces: bool,
-}
-
-/// The surfaces and the shear law of a contact as an energy sweep takes them.
-#[derive(Debug, Clone, Copy)]
-pub(in crate::tehl) struct SweepContact {
-    /// Shear law.
-    pub law: Law,
-    /// Speed of surface 1 (z = 0), m/s.
-    pub u1: f64,
-    /// Speed of surface 2 (z = h), m/s.
-    pub u2: f64,
-    /// Hertz half-width a (semi-axis a_x of a point contact), m.
-    pub a_m: f64,
-}
-
-/// One node's pressure and film as the sweep's flow is solved from them, SI.
-#[derive(Debug, Clone, Copy)]
-pub(in crate::tehl) struct NodeState {
-    /// Pressure, Pa.
-    pub p_pa: f64,
-    /// Film thickness, m.
-    pub h_m: f64,
-    /// Pressure gradient the flux search starts from, Pa/m.
-    pub g0_pa_per_m: f64,
-    /// Poiseuille part q(g) − q(0) of the node's mass flux, kg/(m s).
-    pub qp_kg_per_m_s: f64,
-}
-
-/// The buffers a [`SweepInput`] borrows — the flow at the stations of one energy sweep, SI,
-/// fields `[node * layers + layer]` — filled node by node ([`SweepFields::set_node`]) by
-/// the line solver over its grid and by the point solver on each row y = const. Allocates
-/// only in [`SweepFields::new`].
-#[derive(Debug, Clone)]
-pub(in crate::tehl) struct SweepFields {
-    h_m: Vec<f64>,
-    p_pa: Vec<f64>,
-    g_pa: Vec<f64>,
-    q_node: Vec<f64>,
-    u: Vec<f64>,
-    rho: Vec<f64>,
-    /// Filled fraction of the gap: 1 unless [`SweepFields::cavitation_fill`] sets it.
-    fill: Vec<f64>,
-    /// Mass flux of each node's column, kg/(m s).
-    mass_flux: Vec<f64>,
-    /// Mid-film shear stress τ(h/2) of each node, Pa.
-    tau_mid: Vec<f64>,
-}
-
-impl SweepFields {
-    /// Buffers for `nodes` stations of `layers` layers, the gap filled.
-    pub fn new(nodes: usize, layers: usize) -> Self {
-        let z = |len: usize| vec![0.0; len];
-        SweepFields {
-            h_m: z(nodes),
-            p_pa: z(nodes),
-            g_pa: z(nodes),
-            q_node: z(nodes),
-            u: z(nodes * layers),
-            rho: z(nodes * layers),
-            fill: vec![1.0; nodes],
-            mass_flux: z(nodes),
-            tau_mid: z(nodes),
-        }
-    }
-
-    /// Node i's flow from its state `s`: the across-film column `col` at the layer
-    /// temperatures `temps` (None: uniform T0) solved for the pressure gradient that carries
-    /// the node's Poiseuille flux, and its velocity, density, mass flux and mid-film stress
-    /// stored.
-    pub fn set_node(
-        &mut self,
-        i: usize,
-        col: &mut Column,
-        lub: &Lubricant,
-        contact: &SweepContact,
-        s: NodeState,
-        temps: Option<&[f64]>,
-    ) {
-        let nz = col.layers();
-        let (p, h) = (s.p_pa, s.h_m);
-        self.h_m[i] = h;
-        self.p_pa[i] = p;
-        self.q_node[i] = s.qp_kg_per_m_s;
-        match temps {
-            Some(t) => col.set_properties(lub, p, t),
-            None => col.set_uniform(lub, p, lub.t0_k),
-        }
-        let (law, u1, u2) = (contact.law, contact.u1, contact.u2);
-        let g = col.solve_poiseuille_flux(law, h, s.g0_pa_per_m, u1, u2, s.qp_kg_per_m_s);
-        self.g_pa[i] = g;
-        col.velocity(&mut self.u[i * nz..(i + 1) * nz]);
-        for k in 0..nz {
-            self.rho[i * nz + k] = col.density(k);
-        }
-        self.tau_mid[i] = col.tau1() + 0.5 * h * g;
-        self.mass_flux[i] = col.flux();
-    }
-
-    /// The filled fraction φ of the gap from the node mass fluxes and the pressures `p`: 1 up
-    /// to the film exit — the first cavitated node (P = 0) downstream of the pressure
-    /// maximum — and Q_exit/Q beyond it, where the oil runs in streamers that carry the flux
-    /// of the last pressurised node (Reynolds' exit condition conserves no mass in the
-    /// widening gap; the energy equation must).
-    pub fn cavitation_fill(&mut self, p: &[f64]) {
-        let n = p.len();
-        let peak = (0..n).fold(0, |b, i| if p[i] > p[b] { i } else { b });
-        let exit = (peak + 1..n).find(|&i| p[i] <= 0.0).unwrap_or(n);
-        let q_exit = if exit > 0 {
-            self.mass_flux[exit - 1]
-        } else {
-            0.0
-        };
-        for i in 0..n {
-            self.fill[i] = if i < exit || q_exit <= 0.0 {
-                1.0
-            } else {
-                (q_exit / self.mass_flux[i]).clamp(0.0, 1.0)
-            };
-        }
-    }
-
-    /// Mid-film shear stress τ(h/2) at the nodes, Pa.
-    pub fn tau_mid(&self) -> &[f64] {
-        &self.tau_mid
-    }
-
-    /// The sweep's view of these fields: energy solved from node `first` on, grid spacing
-    /// `dx_m`, the surfaces of `contact` as `cfg.solid_temperature` says.
-    pub fn input(
-        &self,
-        first: usize,
-        dx_m: f64,
-        contact: &SweepContact,
-        cfg: &TehlConfig,
-    ) -> SweepInput<'_> {
-        SweepInput {
-            first,
-            ambient_surfaces: cfg.solid_temperature == SolidTemperature::Ambient,
-            dx_m,
-            h_m: &self.h_m,
-            p_pa: &self.p_pa,
-            g_pa_per_m: &self.g_pa,
-            qp_kg_per_m_s: &self.q_node,
-            u: &self.u,
-            rho: &self.rho,
-            fill: &self.fill,
-            u1: contact.u1,
-            u2: contact.u2,
-            a_m: contact.a_m,
-            min_peclet: cfg.solid_min_peclet,
-            law: contact.law,
-        }
-    }
-}
-
 /// Heat budget of a temperature field, W per metre of contact line.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct HeatBudget {
@@ -342,63 +151,33 @@ impl HeatBudget {
     }
 }
 
-/// Work space of the temperature solver: Jaeger coefficients, wall heat fluxes, the layer
-/// fluxes of every station and the dense system of one station. Allocates only in
-/// [`Thermal::new`].
+/// The temperature solver of one line of stations: the sweep's fixed coefficients (Jaeger's,
+/// the layer cells and layer-flux weights), what the last sweep left (wall heat fluxes,
+/// dissipation, the layer fluxes of every station, the worst station) and the work space of
+/// one station (`station.rs`). Allocates only in [`Thermal::new`].
 #[derive(Debug, Clone)]
 pub struct Thermal {
-    pub(super) nodes: usize,
-    pub(super) layers: usize,
-    pub(super) jaeger: Vec<f64>,
-    pub(super) cells: Vec<f64>,
-    pub(super) cflux: Vec<f64>,
-    pub(super) q1: Vec<f64>,
-    pub(super) q2: Vec<f64>,
-    pub(super) s: Vec<f64>,
-    pub(super) flux: Vec<f64>,
-    pub(super) col: Column,
-    pub(super) jac: Vec<f64>,
-    /// The station Jacobian's tridiagonal part, its factors, its rank-two columns and the
-    /// Woodbury solves T⁻¹u (`station.rs`).
-    pub(super) tri: Tridiagonal,
-    pub(super) tri_f: Tridiagonal,
-    pub(super) ru1: Vec<f64>,
-    pub(super) ru2: Vec<f64>,
-    pub(super) wz1: Vec<f64>,
-    pub(super) wz2: Vec<f64>,
-    pub(super) wdef: Vec<f64>,
-    pub(super) cap: [f64; 4],
-    /// Levenberg–Marquardt work space of a station (`station.rs`): J with scaled rows, JᵀJ,
-    /// Jᵀr.
-    pub(super) lm_j: Vec<f64>,
-    pub(super) lm_a: Vec<f64>,
-    pub(super) lm_g: Vec<f64>,
-    pub(super) piv: Vec<usize>,
-    pub(super) res: Vec<f64>,
-    pub(super) step: Vec<f64>,
-    pub(super) theta: Vec<f64>,
-    pub(super) theta_save: Vec<f64>,
-    pub(super) theta_keep: Vec<f64>,
-    pub(super) prev: Vec<f64>,
-    pub(super) next: Vec<f64>,
-    pub(super) fprev: Vec<f64>,
-    pub(super) fnext: Vec<f64>,
-    pub(super) vert: Vec<f64>,
-    pub(super) fk: Vec<f64>,
-    pub(super) vel: Vec<f64>,
-    pub(super) dm: Vec<f64>,
-    pub(super) sd: Vec<f64>,
-    pub(super) sdiag: Vec<f64>,
-    pub(super) sa: Vec<f64>,
-    pub(super) sb: Vec<f64>,
-    pub(super) sc: Vec<f64>,
-    pub(super) h: f64,
-    pub(super) g: f64,
-    pub(super) wall_q: (f64, f64),
+    nodes: usize,
+    layers: usize,
+    /// Unit-spacing Jaeger cell coefficients ([`unit_jaeger_coefficients`]).
+    jaeger: Vec<f64>,
+    /// Cell fractions of the layers ([`layer_cells`]).
+    cells: Vec<f64>,
+    /// Layer-flux coefficients ([`layer_flux_coefficients`]).
+    cflux: Vec<f64>,
+    /// Heat flux into solid 1 and into solid 2 at every node, W/m².
+    q1: Vec<f64>,
+    q2: Vec<f64>,
+    /// Dissipation of every layer of every station, `[node * layers + layer]`, W/m³.
+    s: Vec<f64>,
+    /// Layer mass fluxes of every station, `[node * layers + layer]`, kg/(m s).
+    flux: Vec<f64>,
     /// Largest scaled residual √Σ(r_k/J_kk)² (K) a station was left at in the last sweep.
-    pub(super) worst_station_k: f64,
+    worst_station_k: f64,
     /// The station of [`Thermal::worst_station_residual_k`].
-    pub(super) worst_station_node: usize,
+    worst_station_node: usize,
+    /// One station's iterate and work space.
+    station: Station,
 }
 
 impl Thermal {
@@ -415,43 +194,9 @@ impl Thermal {
             q2: z(nodes),
             s: z(nodes * layers),
             flux: z(nodes * layers),
-            col: Column::new(layers),
-            jac: z(layers * layers),
-            tri: Tridiagonal::new(layers),
-            tri_f: Tridiagonal::new(layers),
-            ru1: z(layers),
-            ru2: z(layers),
-            wz1: z(layers),
-            wz2: z(layers),
-            wdef: z(layers),
-            cap: [0.0; 4],
-            lm_j: z(layers * layers),
-            lm_a: z(layers * layers),
-            lm_g: z(layers),
-            piv: vec![0; layers],
-            res: z(layers),
-            step: z(layers),
-            theta: z(layers),
-            theta_save: z(layers),
-            theta_keep: z(layers),
-            prev: z(layers),
-            next: z(layers),
-            fprev: z(layers),
-            fnext: z(layers),
-            vert: z(layers + 1),
-            fk: z(layers),
-            vel: z(layers),
-            dm: z(layers),
-            sd: z(layers),
-            sdiag: z(layers),
-            sa: z(layers),
-            sb: z(layers),
-            sc: z(layers),
-            h: 0.0,
-            g: 0.0,
-            wall_q: (0.0, 0.0),
             worst_station_k: 0.0,
             worst_station_node: 0,
+            station: Station::new(layers),
         }
     }
 
@@ -492,12 +237,18 @@ impl Thermal {
     }
 
     /// Width of station i's cell in x, m: Δx, half at the outlet.
-    pub(super) fn cell_width(&self, inp: &SweepInput, i: usize) -> f64 {
+    fn cell_width(&self, inp: &SweepInput, i: usize) -> f64 {
         if i + 1 == self.nodes {
             0.5 * inp.dx_m
         } else {
             inp.dx_m
         }
+    }
+
+    /// The layer mass fluxes of every station, `[node * layers + layer]`, kg/(m s).
+    #[cfg(test)]
+    pub(super) fn layer_fluxes(&self) -> &[f64] {
+        &self.flux
     }
 
     /// Layer mass fluxes F_k = φ h Σ_j c_kj ρ_j u_j of node i from the input fields into
@@ -575,14 +326,29 @@ impl Thermal {
         for step in 0..=(last - first) {
             let i = if backwards { last - step } else { first + step };
             let (a1, a2) = self.jaeger_history(i);
-            self.station(lub, inp, t, i, (s1, a1 * s1), (s2, a2 * s2));
+            let at = Place {
+                i,
+                last: i + 1 == self.nodes,
+                dx: self.cell_width(inp, i),
+                flux: &self.flux,
+                cells: &self.cells,
+                jaeger_self: self.jaeger[0],
+            };
+            let residual = self
+                .station
+                .solve(lub, inp, t, &at, (s1, a1 * s1), (s2, a2 * s2));
+            if residual > self.worst_station_k {
+                self.worst_station_k = residual;
+                self.worst_station_node = i;
+            }
+            let st = &self.station;
             for k in 0..nz {
                 let idx = i * nz + k;
-                change = change.max((self.theta[k] - t[idx]).abs());
-                t[idx] = self.theta[k];
-                self.s[idx] = self.sd[k];
+                change = change.max((st.theta()[k] - t[idx]).abs());
+                t[idx] = st.theta()[k];
+                self.s[idx] = st.dissipation()[k];
             }
-            (self.q1[i], self.q2[i]) = self.wall_q;
+            (self.q1[i], self.q2[i]) = st.wall_heat_flux();
         }
         change
     }
@@ -631,6 +397,7 @@ impl Thermal {
 mod tests {
     use super::*;
     use crate::config::{LubricantConfig, SolidsConfig};
+    use crate::tehl::film::rheology::{Column, Law};
 
     /// A uniform surface flux q on a half-space moving at u gives T − T0 = 2 q √(x/(π ρ c K u))
     /// (the 1-D transient conduction solution with t = x/u); the cell sums are exact for it.

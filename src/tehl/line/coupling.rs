@@ -25,7 +25,7 @@ impl LineSolver {
             min_relaxation: MIN_RELAXATION,
             tolerance_t_k: cfg.tolerance_t_k,
             max_temperature_k: cfg.max_temperature_k,
-            budget: self.fallbacks.update_budget,
+            budget: self.attempt.update_budget(),
             stall_updates: cfg.thermal_stall_updates,
             heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
         };
@@ -72,7 +72,7 @@ impl CoupledFilm for LineSolver {
     }
 
     fn begin_update(&mut self, done: usize) {
-        self.fallbacks.last_updates = done;
+        self.attempt.record_updates(done);
     }
 
     /// G(T): one sweep of the energy equation at the current pressures (into `temp`).

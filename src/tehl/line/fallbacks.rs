@@ -83,12 +83,12 @@ impl LineSolver {
         lub: &Lubricant,
         thermal: bool,
     ) -> Option<FilmSolution> {
-        let mut coarse = self.fallbacks.coarse.take()?;
+        let mut coarse = self.coarse.take()?;
         let outcome = match coarse.solve_robust(c, lub, thermal, false) {
             Err(_) => None,
             Ok(_) => self.solve_started_at(coarse.current(), c, lub, thermal),
         };
-        self.fallbacks.coarse = Some(coarse);
+        self.coarse = Some(coarse);
         outcome.map(|sol| FilmSolution {
             continuation_steps: sol.continuation_steps + 1,
             ..sol
@@ -103,18 +103,16 @@ impl LineSolver {
         lub: &Lubricant,
         thermal: bool,
     ) -> Option<FilmSolution> {
-        self.fallbacks.on_fine = false;
-        self.fallbacks.update_budget = self.settings().max_thermal_updates;
+        self.attempt.begin(self.settings().max_thermal_updates);
         self.warm_from(src);
         if let Ok(sol) = self.solve_direct(c, lub, thermal, true) {
             return Some(sol);
         }
-        let fine = self.fallbacks.fine.as_deref_mut().filter(|_| thermal)?;
-        fine.fallbacks.on_fine = false;
-        fine.fallbacks.update_budget = fine.settings().max_thermal_updates;
+        let fine = self.fine.as_deref_mut().filter(|_| thermal)?;
+        fine.attempt.begin(fine.settings().max_thermal_updates);
         fine.warm_from(src);
         let sol = fine.solve_direct(c, lub, thermal, true).ok()?;
-        self.fallbacks.on_fine = true;
+        self.attempt.move_to_fine();
         Some(sol)
     }
 
@@ -127,12 +125,12 @@ impl LineSolver {
         thermal: bool,
         budget: usize,
     ) -> Result<FilmSolution, TehlError> {
-        match self.fallbacks.fine.as_deref_mut() {
-            Some(fine) if self.fallbacks.on_fine => {
+        match self.fine.as_deref_mut() {
+            Some(fine) if self.attempt.on_fine() => {
                 fine.solve_warm_on_current(c, lub, thermal, budget)
             }
             _ => {
-                self.fallbacks.update_budget = budget;
+                self.attempt.set_budget(budget);
                 self.solve_direct(c, lub, thermal, true)
             }
         }
@@ -148,18 +146,17 @@ impl LineSolver {
         thermal: bool,
         budget: usize,
     ) -> Result<FilmSolution, TehlError> {
-        self.fallbacks.on_fine = false;
-        self.fallbacks.update_budget = budget;
+        self.attempt.begin(budget);
         let e = match self.solve_direct(c, lub, thermal, false) {
-            Err(e) if e.retry_by_continuation() && self.fallbacks.last_updates > 0 => e,
+            Err(e) if e.retry_by_continuation() && self.attempt.reached_updates() => e,
             other => return other,
         };
-        let Some(fine) = self.fallbacks.fine.as_deref_mut() else {
+        let Some(fine) = self.fine.as_deref_mut() else {
             return Err(e);
         };
         match fine.solve_on_finer_films(c, lub, thermal, budget) {
             Ok(sol) => {
-                self.fallbacks.on_fine = true;
+                self.attempt.move_to_fine();
                 Ok(sol)
             }
             Err(_) => Err(e),
@@ -180,14 +177,14 @@ impl LineSolver {
         if need <= self.grid.nz() {
             return None;
         }
-        let mut fine = self.fallbacks.fine.take()?;
-        if warm && !self.fallbacks.on_fine {
+        let mut fine = self.fine.take()?;
+        if warm && !self.attempt.on_fine() {
             fine.warm_from(self);
         }
         let outcome = fine.solve_robust(c, lub, true, warm);
-        self.fallbacks.fine = Some(fine);
+        self.fine = Some(fine);
         if outcome.is_ok() {
-            self.fallbacks.on_fine = true;
+            self.attempt.move_to_fine();
         }
         Some(outcome)
     }
@@ -210,15 +207,15 @@ impl LineSolver {
             self.settings().max_thermal_updates,
         );
         let continuation = self.settings().continuation;
-        let refine = thermal && self.fallbacks.fine.is_some();
-        if warm && self.fallbacks.on_fine {
+        let refine = thermal && self.fine.is_some();
+        if warm && self.attempt.on_fine() {
             let budget = if continuation { quick } else { full };
             if let Ok(sol) = self.solve_warm_on_current(c, lub, thermal, budget) {
                 return Ok(sol);
             }
         }
-        self.fallbacks.on_fine = false;
-        self.fallbacks.update_budget = if refine || continuation { quick } else { full };
+        self.attempt
+            .begin(if refine || continuation { quick } else { full });
         let mut outcome = self.solve_direct(c, lub, thermal, warm);
         if warm && matches!(&outcome, Err(e) if e.retry_by_continuation()) {
             outcome = self.solve_direct(c, lub, thermal, false);
@@ -229,10 +226,9 @@ impl LineSolver {
         };
         // a failure of the temperature iteration (not of the isothermal start) may need a
         // finer film; the continuation then runs on it
-        if refine && self.fallbacks.last_updates > 0 {
-            self.fallbacks.on_fine = true;
+        if refine && self.attempt.reached_updates() {
+            self.attempt.move_to_fine();
             let fine = self
-                .fallbacks
                 .fine
                 .as_deref_mut()
                 .expect("refine implies a fine solver");
@@ -247,9 +243,8 @@ impl LineSolver {
             if !continuation {
                 return Err(fe);
             }
-            self.fallbacks.on_fine = true;
+            self.attempt.move_to_fine();
             let fine = self
-                .fallbacks
                 .fine
                 .as_deref_mut()
                 .expect("refine implies a fine solver");
@@ -288,7 +283,7 @@ impl LineSolver {
             self.settings().max_thermal_updates,
         );
         // a slower contact that converges
-        self.fallbacks.update_budget = quick;
+        self.attempt.set_budget(quick);
         let mut f = 0.5;
         let mut steps = 0;
         loop {
@@ -306,7 +301,8 @@ impl LineSolver {
         loop {
             let next = (f * ratio).min(1.0);
             steps += 1;
-            self.fallbacks.update_budget = if next >= 1.0 { full } else { quick };
+            self.attempt
+                .set_budget(if next >= 1.0 { full } else { quick });
             match self.solve_direct(&scaled(next), lub, thermal, true) {
                 Ok(sol) if next >= 1.0 => {
                     return Ok(FilmSolution {

@@ -16,8 +16,8 @@
 use super::deformation;
 use crate::config::TehlConfig;
 use crate::tehl::film::closed_form::Hertz;
+use crate::tehl::film::flow::SweepContact;
 use crate::tehl::film::rheology::Law;
-use crate::tehl::film::thermal::SweepContact;
 use crate::tehl::film::{LineContact, Lubricant};
 
 /// A warm start keeps the previous domain if its ends are within this factor of the needed ones.

@@ -1,8 +1,9 @@
 //! Line contacts (MODEL.md §5, §7's oil-film stiffness): [`LineSolver`] — the Newton
 //! iteration on the pressures of a uniform grid (`grid.rs`, `reynolds.rs`, `deformation.rs`,
 //! `solver.rs`), its side of the shared temperature iteration (`coupling.rs`), its fallbacks
-//! (`fallbacks.rs`, `ladder.rs`) — its error, its report and the (u_e, SR) map.
+//! (`fallbacks.rs`, `attempt.rs`, `ladder.rs`) — its error, its report and the (u_e, SR) map.
 
+mod attempt;
 mod coupling;
 mod deformation;
 mod error;

@@ -26,14 +26,16 @@
 //! State: [`LineSolver`] owns a few parts, each with the file that changes it — the grid and
 //! scales of the contact (`grid.rs`'s `Grid`, set by its `prepare`), the pressures and the
 //! Newton work space (`reynolds.rs`'s `Reynolds`), the temperature side (`Heat`: the field,
-//! the sweep's buffers, the outer iteration's, `coupling.rs`), the fallback solvers
-//! (`Fallbacks`, `fallbacks.rs`) and the warm start (`Warm`, this file).
+//! the sweep's buffers, the outer iteration's, `coupling.rs`), the fallback solvers (a finer
+//! film, a coarser grid: built here, walked by `fallbacks.rs`) and where they stand
+//! (`attempt.rs`'s `Attempt`), and the warm start (`Warm`, this file).
 //!
 //! Allocation: [`LineSolver::new`] allocates every buffer for the configured grid (and the
 //! finer-film fallback solver); a solve allocates nothing. [`FilmSolution`] is a plain
 //! summary; the profiles are read from the solver ([`LineSolver::pressure`] …) or copied out
 //! with [`LineSolver::profiles`].
 
+use super::attempt::Attempt;
 use super::grid::{interpolate, locate, parabolic_max, parabolic_min, Grid};
 use super::ladder;
 use super::reynolds::{Frame, Reynolds, SavedPressures};
@@ -41,8 +43,9 @@ use super::TehlError;
 use crate::config::{OilStiffness, Rheology, TehlConfig};
 use crate::tehl::film::closed_form::{groups, hertz, moes_h_c};
 use crate::tehl::film::coupling::Coupling;
+use crate::tehl::film::flow::{NodeState, SweepFields, SweepInput};
 use crate::tehl::film::rheology::Column;
-use crate::tehl::film::thermal::{NodeState, SweepFields, SweepInput, Thermal};
+use crate::tehl::film::thermal::Thermal;
 use crate::tehl::film::{HeatBudget, LineContact, Lubricant};
 use serde::Serialize;
 
@@ -224,24 +227,6 @@ pub(super) struct NewtonProgress {
     pub step: f64,
 }
 
-/// The fallback solvers of a failed solve and where the last one ended (`fallbacks.rs`,
-/// which changes it with this file).
-#[derive(Debug, Clone)]
-pub(super) struct Fallbacks {
-    /// The same solver with `tehl.fallback_film_layers` layers (its own `fine` the next film
-    /// of the ladder up to `tehl.max_fallback_film_layers`, `ladder.rs`).
-    pub fine: Option<Box<LineSolver>>,
-    /// The same solver on `tehl.fallback_grid_nodes` nodes (grid continuation; none for
-    /// itself or when not coarser).
-    pub coarse: Option<Box<LineSolver>>,
-    /// Whether the last converged solve was the fine solver's.
-    pub on_fine: bool,
-    /// Temperature updates the current attempt may take.
-    pub update_budget: usize,
-    /// Temperature updates the last thermal iteration took (0: it failed before any).
-    pub last_updates: usize,
-}
-
 /// The line-contact solver: settings and every work buffer, reused across solves.
 #[derive(Debug, Clone)]
 pub struct LineSolver {
@@ -258,8 +243,15 @@ pub struct LineSolver {
     /// The thermal iteration's Newton count.
     pub(super) newton: NewtonProgress,
     warm: Warm,
-    /// The fallback solvers.
-    pub(super) fallbacks: Fallbacks,
+    /// The same solver with `tehl.fallback_film_layers` layers (its own `fine` the next film
+    /// of the ladder up to `tehl.max_fallback_film_layers`, `ladder.rs`): the finer-film
+    /// fallback (`fallbacks.rs`).
+    pub(super) fine: Option<Box<LineSolver>>,
+    /// The same solver on `tehl.fallback_grid_nodes` nodes (grid continuation; none for
+    /// itself or when not coarser).
+    pub(super) coarse: Option<Box<LineSolver>>,
+    /// Where the fallbacks stand (`attempt.rs`).
+    pub(super) attempt: Attempt,
 }
 
 impl LineSolver {
@@ -313,13 +305,9 @@ impl LineSolver {
                 h_ref: 1.0,
                 thermal: false,
             },
-            fallbacks: Fallbacks {
-                fine,
-                coarse,
-                on_fine: false,
-                update_budget: settings.max_thermal_updates,
-                last_updates: 0,
-            },
+            fine,
+            coarse,
+            attempt: Attempt::new(settings.max_thermal_updates),
         }
     }
 
@@ -780,7 +768,7 @@ impl LineSolver {
 
     /// The solver that holds the last solution: this one or one of its finer-film fallbacks.
     pub(super) fn current(&self) -> &LineSolver {
-        match (&self.fallbacks.fine, self.fallbacks.on_fine) {
+        match (&self.fine, self.attempt.on_fine()) {
             (Some(f), true) => f.current(),
             _ => self,
         }

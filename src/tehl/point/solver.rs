@@ -39,8 +39,9 @@ use crate::config::{Rheology, TehlConfig};
 use crate::tehl::film::closed_form::{hertz_point, nijenbanning_h_c, point_groups};
 use crate::tehl::film::coupling::{self, Coupling, CouplingParams};
 use crate::tehl::film::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
+use crate::tehl::film::flow::{NodeState, SweepContact, SweepFields, SweepInput};
 use crate::tehl::film::rheology::{Column, Law};
-use crate::tehl::film::thermal::{NodeState, SweepContact, SweepFields, SweepInput, Thermal};
+use crate::tehl::film::thermal::Thermal;
 use crate::tehl::film::{HeatBudget, Lubricant, PointContact};
 use serde::Serialize;
 
