@@ -11,7 +11,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
 use gearsweep::tehl::reference::study_cases;
-use gearsweep::tehl::{LineContact, LineSolver, Lubricant};
+use gearsweep::tehl::{LineContact, LineSolver, Lubricant, Temperature};
 use std::hint::black_box;
 
 fn neighbour(c: &LineContact) -> LineContact {
@@ -30,17 +30,21 @@ fn line_solve(cr: &mut Criterion) {
     let mut s = LineSolver::new(&TehlConfig::default());
     let mut group = cr.benchmark_group("tehl_line_193x11");
     group.sample_size(20);
-    for thermal in [false, true] {
-        let tag = if thermal { "thermal" } else { "isothermal" };
+    for temperature in [Temperature::Isothermal, Temperature::Thermal] {
+        let tag = if temperature.is_thermal() {
+            "thermal"
+        } else {
+            "isothermal"
+        };
         group.bench_function(format!("{tag}_cold"), |b| {
-            b.iter(|| black_box(s.solve(black_box(&c), &lub, thermal).unwrap()))
+            b.iter(|| black_box(s.solve(black_box(&c), &lub, temperature).unwrap()))
         });
         // two warm solves per iteration, each started from the other neighbour's solution
-        s.solve(&c, &lub, thermal).unwrap();
+        s.solve(&c, &lub, temperature).unwrap();
         group.bench_function(format!("{tag}_warm_pair"), |b| {
             b.iter(|| {
-                black_box(s.solve_warm(black_box(&d), &lub, thermal).unwrap());
-                black_box(s.solve_warm(black_box(&c), &lub, thermal).unwrap())
+                black_box(s.solve_warm(black_box(&d), &lub, temperature).unwrap());
+                black_box(s.solve_warm(black_box(&c), &lub, temperature).unwrap())
             })
         });
     }
@@ -60,7 +64,7 @@ fn high_speed(cr: &mut Criterion) {
             ..base
         };
         group.bench_function(format!("thermal_cold_{u_e}_m_per_s"), |b| {
-            b.iter(|| black_box(s.solve(black_box(&c), &lub, true).unwrap()))
+            b.iter(|| black_box(s.solve(black_box(&c), &lub, Temperature::Thermal).unwrap()))
         });
     }
     group.finish();

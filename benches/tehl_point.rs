@@ -8,7 +8,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gearsweep::config::{LubricantConfig, Rheology, SolidsConfig, TehlConfig};
-use gearsweep::tehl::{Lubricant, PointContact, PointSolver};
+use gearsweep::tehl::{Lubricant, PointContact, PointSolver, Temperature};
 use std::hint::black_box;
 
 const CONTACT: PointContact = PointContact {
@@ -33,10 +33,20 @@ fn point_solve(cr: &mut Criterion) {
     let mut group = cr.benchmark_group("tehl_point");
     group.sample_size(10);
     group.bench_function("isothermal_newtonian_257x257", |b| {
-        b.iter(|| black_box(s257.solve(black_box(&CONTACT), &iso, false).unwrap()))
+        b.iter(|| {
+            black_box(
+                s257.solve(black_box(&CONTACT), &iso, Temperature::Isothermal)
+                    .unwrap(),
+            )
+        })
     });
     group.bench_function("thermal_eyring_129x129x11", |b| {
-        b.iter(|| black_box(s129.solve(black_box(&CONTACT), &eyring, true).unwrap()))
+        b.iter(|| {
+            black_box(
+                s129.solve(black_box(&CONTACT), &eyring, Temperature::Thermal)
+                    .unwrap(),
+            )
+        })
     });
     group.finish();
 }

@@ -5,7 +5,7 @@
 
 use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
 use gearsweep::tehl::reference::study_point_cases;
-use gearsweep::tehl::{LineContact, LineSolver, Lubricant, PointSolver};
+use gearsweep::tehl::{LineContact, LineSolver, Lubricant, PointSolver, Temperature};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -59,10 +59,12 @@ fn solves_allocate_nothing() {
     };
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     COUNTING.with(|c| c.set(true));
-    let f1 = s.solve(&a, &lub, false).unwrap();
-    let f2 = s.solve(&a, &lub, true).unwrap();
-    let f3 = s.solve_warm(&b, &lub, true).unwrap();
-    let (f4, k) = s.solve_with_tangent(&b, &lub, false).unwrap();
+    let f1 = s.solve(&a, &lub, Temperature::Isothermal).unwrap();
+    let f2 = s.solve(&a, &lub, Temperature::Thermal).unwrap();
+    let f3 = s.solve_warm(&b, &lub, Temperature::Thermal).unwrap();
+    let (f4, k) = s
+        .solve_with_tangent(&b, &lub, Temperature::Isothermal)
+        .unwrap();
     COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "allocations during the solves");
@@ -83,11 +85,11 @@ fn point_solves_allocate_nothing() {
     cfg.point.levels = Some(2);
     let mut s = PointSolver::new(&cfg);
     let [(_, a), (_, b)] = study_point_cases(10.0);
-    s.solve(&a, &lub, true).unwrap();
+    s.solve(&a, &lub, Temperature::Thermal).unwrap();
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     COUNTING.with(|c| c.set(true));
-    let r1 = s.solve(&b, &lub, false);
-    let r2 = s.solve(&a, &lub, true);
+    let r1 = s.solve(&b, &lub, Temperature::Isothermal);
+    let r2 = s.solve(&a, &lub, Temperature::Thermal);
     COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     r1.unwrap();

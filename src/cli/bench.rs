@@ -865,7 +865,7 @@ const COLD_REPEATS: usize = 3;
 /// the speed range, cold (best of [`COLD_REPEATS`]) and warm-started from the next lower speed.
 fn tehl_speeds() -> anyhow::Result<()> {
     use crate::config::{LubricantConfig, SolidsConfig, TehlConfig};
-    use crate::tehl::{LineContact, LineSolver, Lubricant};
+    use crate::tehl::{LineContact, LineSolver, Lubricant, Temperature::Thermal};
     let lub = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
     let mut cold = LineSolver::new(&TehlConfig::default());
     let mut warm = LineSolver::new(&TehlConfig::default());
@@ -875,10 +875,10 @@ fn tehl_speeds() -> anyhow::Result<()> {
         u_e,
         u_s: 0.5 * u_e,
     };
-    warm.solve(&at(1.0), &lub, true)?;
+    warm.solve(&at(1.0), &lub, Thermal)?;
     // untimed: the first solve of the process pays for its pages and caches (measured: the
     // first 2.65 m/s solves 1.4 × the later ones)
-    cold.solve(&at(2.65), &lub, true)?;
+    cold.solve(&at(2.65), &lub, Thermal)?;
     let mut cold_ms = Vec::new();
     for u_e in [2.65, 10.0, 30.0, 50.0] {
         for (name, solver) in [("cold", &mut cold), ("warm", &mut warm)] {
@@ -891,9 +891,9 @@ fn tehl_speeds() -> anyhow::Result<()> {
             for _ in 0..repeats {
                 let t = Instant::now();
                 f = Some(if name == "cold" {
-                    solver.solve(&at(u_e), &lub, true)?
+                    solver.solve(&at(u_e), &lub, Thermal)?
                 } else {
-                    solver.solve_warm(&at(u_e), &lub, true)?
+                    solver.solve_warm(&at(u_e), &lub, Thermal)?
                 });
                 best = best.min(t.elapsed().as_secs_f64() * 1e3);
             }
@@ -942,7 +942,7 @@ fn chain() -> anyhow::Result<()> {
 
 fn point() -> anyhow::Result<()> {
     use crate::config::{LubricantConfig, Rheology, SolidsConfig, TehlConfig};
-    use crate::tehl::{Lubricant, PointContact, PointSolver};
+    use crate::tehl::{Lubricant, PointContact, PointSolver, Temperature};
     let c = PointContact {
         load_n: 1500.0,
         rx_m: 0.0279,
@@ -969,7 +969,7 @@ fn point() -> anyhow::Result<()> {
         let lub = Lubricant::new(&lub, &SolidsConfig::default());
         let mut s = PointSolver::new(&cfg);
         let t = Instant::now();
-        let f = s.solve(&c, &lub, thermal)?;
+        let f = s.solve(&c, &lub, Temperature::from_thermal(thermal))?;
         println!(
             "point {what}: {:.2} s, {} cycles, {:.0} work units, {} temperature updates (target {})",
             t.elapsed().as_secs_f64(),
@@ -985,7 +985,7 @@ fn point() -> anyhow::Result<()> {
 fn point_grids() -> anyhow::Result<()> {
     use crate::config::TehlConfig;
     use crate::tehl::reference::point_isothermal_cases;
-    use crate::tehl::{Lubricant, PointSolver};
+    use crate::tehl::{Lubricant, PointSolver, Temperature::Isothermal};
     const REPEATS: usize = 3;
     let cases = point_isothermal_cases();
     for name in ["k1.0-M100-L10", "k4.5-M100-L10"] {
@@ -1002,10 +1002,10 @@ fn point_grids() -> anyhow::Result<()> {
                 cfg.point.load_step = load_step;
                 let mut s = PointSolver::new(&cfg);
                 let mut best = f64::INFINITY;
-                let mut f = s.solve(&c.contact, &lub, false)?;
+                let mut f = s.solve(&c.contact, &lub, Isothermal)?;
                 for _ in 0..REPEATS {
                     let t = Instant::now();
-                    f = s.solve(&c.contact, &lub, false)?;
+                    f = s.solve(&c.contact, &lub, Isothermal)?;
                     best = best.min(t.elapsed().as_secs_f64());
                 }
                 let base = *coarse.get_or_insert(best);

@@ -10,6 +10,7 @@ use crate::config::{self, Rheology, SweepFile};
 use crate::tehl::map::{run_map, spaced, MapSpec, TehlMap};
 use crate::tehl::{
     LineContact, LineReport, LineSolver, Lubricant, PointContact, PointReport, PointSolver,
+    Temperature,
 };
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
@@ -226,7 +227,7 @@ fn map(a: &MapArgs) -> anyhow::Result<()> {
         radius_m: a.radius_mm * 1e-3,
         u_e: spaced(ue_lo, ue_hi, ue_n, true),
         slide_roll: spaced(sr_lo, sr_hi, sr_n, false),
-        thermal: cfg.tehl.thermal && !a.isothermal,
+        temperature: Temperature::from_thermal(cfg.tehl.thermal && !a.isothermal),
     };
     let mut solver = LineSolver::new(&cfg.tehl);
     let result = run_map(&spec, &lub, &mut solver);
@@ -311,7 +312,7 @@ fn configuration(a: &CommonArgs) -> anyhow::Result<SweepFile> {
 fn line(a: &LineArgs) -> anyhow::Result<()> {
     let cfg = configuration(&a.common)?;
     let lub = Lubricant::new(&cfg.lubricant, &cfg.solids);
-    let thermal = cfg.tehl.thermal && !a.common.isothermal;
+    let temperature = Temperature::from_thermal(cfg.tehl.thermal && !a.common.isothermal);
     let contact = LineContact {
         load_n_per_m: a.load_n_per_mm * 1e3,
         radius_m: a.radius_mm * 1e-3,
@@ -322,10 +323,10 @@ fn line(a: &LineArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let outcome = if a.tangent {
         solver
-            .solve_with_tangent(&contact, &lub, thermal)
+            .solve_with_tangent(&contact, &lub, temperature)
             .map(|(f, k)| (f, Some(k)))
     } else {
-        solver.solve(&contact, &lub, thermal).map(|f| (f, None))
+        solver.solve(&contact, &lub, temperature).map(|f| (f, None))
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let (solution, tangent) = match outcome {
@@ -382,7 +383,7 @@ fn print_failure(e: &dyn std::error::Error, wall_ms: f64) -> anyhow::Result<()> 
 fn point(a: &PointArgs) -> anyhow::Result<()> {
     let cfg = configuration(&a.common)?;
     let lub = Lubricant::new(&cfg.lubricant, &cfg.solids);
-    let thermal = cfg.tehl.thermal && !a.common.isothermal;
+    let temperature = Temperature::from_thermal(cfg.tehl.thermal && !a.common.isothermal);
     let contact = PointContact {
         load_n: a.load_n,
         rx_m: a.rx_mm * 1e-3,
@@ -392,7 +393,7 @@ fn point(a: &PointArgs) -> anyhow::Result<()> {
     };
     let mut solver = PointSolver::new(&cfg.tehl);
     let start = Instant::now();
-    let outcome = solver.solve(&contact, &lub, thermal);
+    let outcome = solver.solve(&contact, &lub, temperature);
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let solution = match outcome {
         Ok(v) => v,

@@ -32,7 +32,7 @@ use crate::fourier::{self, FourierError, FourierFit};
 use crate::gear::{kinematics, ContactLine, GearPair, GeometryError, MeshCycle};
 use crate::quadrature::gauss_legendre;
 use crate::tehl::{finer_film, first_film_with, on_film, rule_layers, thermal_loading};
-use crate::tehl::{LineSolver, Lubricant};
+use crate::tehl::{LineSolver, Lubricant, Start};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::time::Instant;
@@ -571,7 +571,7 @@ fn refinable(e: &ChainError) -> bool {
         ChainError::TableTolerance { .. } => true,
         ChainError::Tehl(t) => {
             t.tehl.retry_by_continuation()
-                || matches!(*t.tehl, crate::tehl::TehlError::ContinuationFailed { .. })
+                || matches!(*t.tehl, crate::tehl::LineError::ContinuationFailed { .. })
         }
         _ => false,
     }
@@ -662,7 +662,7 @@ fn check_table(
     for (lo, hi) in [(0.0, sp), (sp, g.g_alpha)] {
         for (fs, fw) in CHECK_POINTS {
             let (s, w) = (lo + fs * (hi - lo), w_lo + fw * (w_hi - w_lo));
-            let direct = model.solve(solver, s, w, true)?;
+            let direct = model.solve(solver, s, w, Start::Warm)?;
             let interp = table.at(s, w);
             let k_err =
                 ((interp.k_oil_n_per_m2 - direct.k_oil_n_per_m2) / direct.k_oil_n_per_m2).abs();

@@ -9,7 +9,7 @@
 use super::table::{FilmModel, TableError};
 use crate::config::{ContactModel, SweepFile};
 use crate::gear::{kinematics, MeshCycle};
-use crate::tehl::{PointContact, PointError, PointSolver};
+use crate::tehl::{PointContact, PointError, PointSolver, Start};
 use serde::{Deserialize, Serialize};
 
 /// The point-contact film at a critical point, in the units of the key names.
@@ -131,7 +131,7 @@ pub fn critical_points(
         let pairs = [pairs_at(cycle, prev), pairs_at(cycle, j)];
         let w = loads[prev].max(loads[j]);
         let k = kinematics::at(model.gear, s, model.omega1, model.curvature);
-        let line = model.solve(solver, s, w, true)?;
+        let line = model.solve(solver, s, w, Start::Warm)?;
         let mut cp = CriticalPoint {
             pairs,
             phase: cycle.phase[j],
@@ -155,7 +155,7 @@ pub fn critical_points(
                 u_s: k.u_s,
             };
             let f = ps
-                .solve(&c, model.lubricant, model.thermal)
+                .solve(&c, model.lubricant, model.temperature())
                 .map_err(|source| CriticalError::Point {
                     pairs: format!("{}-{}", pairs[0], pairs[1]),
                     s_mm: s * 1e3,

@@ -8,7 +8,9 @@
 use crate::config::{Curvature, TehlConfig};
 use crate::gear::{kinematics, GearPair};
 use crate::quadrature::Chebyshev;
-use crate::tehl::{FilmSolution, LineContact, LineSolver, Lubricant, TehlError};
+use crate::tehl::{
+    LineContact, LineError, LineSolution, LineSolver, Lubricant, Start, Temperature,
+};
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 
@@ -33,7 +35,7 @@ pub struct FilmPoint {
 }
 
 impl FilmPoint {
-    fn from_solution(s: &FilmSolution, k_oil: f64) -> FilmPoint {
+    fn from_solution(s: &LineSolution, k_oil: f64) -> FilmPoint {
         FilmPoint {
             dt_flash_k: s.dt_flash_k,
             k_oil_n_per_m2: k_oil,
@@ -94,7 +96,7 @@ pub struct TableError {
     pub thermal: bool,
     /// The solver's error (in the message, not a `source()`: the chain's errors already
     /// carry it once).
-    pub tehl: Box<TehlError>,
+    pub tehl: Box<LineError>,
 }
 
 /// One side of the pitch point: nodes in s and the values at (s node, load node).
@@ -124,6 +126,11 @@ pub struct FilmModel<'a> {
 }
 
 impl FilmModel<'_> {
+    /// Whether its solves are thermal.
+    pub fn temperature(&self) -> Temperature {
+        Temperature::from_thermal(self.thermal)
+    }
+
     /// The line contact at s with load w′.
     pub fn contact(&self, s: f64, w: f64) -> LineContact {
         let k = kinematics::at(self.gear, s, self.omega1, self.curvature);
@@ -135,7 +142,7 @@ impl FilmModel<'_> {
         }
     }
 
-    /// Solve at (s, w′), warm-started from the solver's last solution when `warm` (the
+    /// Solve at (s, w′), warm-started from the solver's last solution when `Warm` (the
     /// solver retries a failed warm start from Hertz and by continuation). The oil-film
     /// stiffness is secant or tangent as `tehl.oil_stiffness` says.
     pub fn solve(
@@ -143,7 +150,7 @@ impl FilmModel<'_> {
         solver: &mut LineSolver,
         s: f64,
         w: f64,
-        warm: bool,
+        start: Start,
     ) -> Result<FilmPoint, TableError> {
         self.solves.set(self.solves.get() + 1);
         let c = self.contact(s, w);
@@ -159,7 +166,7 @@ impl FilmModel<'_> {
             thermal: self.thermal,
         };
         let (sol, k) = solver
-            .solve_with_stiffness(&c, self.lubricant, self.thermal, warm)
+            .solve_with_stiffness(&c, self.lubricant, self.temperature(), start)
             .map_err(err)?;
         Ok(FilmPoint::from_solution(&sol, k))
     }
@@ -267,7 +274,8 @@ impl FilmTable {
                     let (fields, used) = match known {
                         Some(f) => (f, reuse.map_or(0, |t| t.film_layers)),
                         None => {
-                            let p = model.solve(solver, sv, loads.nodes[iw], solves > 0)?;
+                            let start = if solves > 0 { Start::Warm } else { Start::Cold };
+                            let p = model.solve(solver, sv, loads.nodes[iw], start)?;
                             solves += 1;
                             (p.fields(), solver.layers())
                         }

@@ -31,12 +31,12 @@
 //! | `line/grid.rs` | the contact's scales and uniform grid, the domain rule, interpolation on it | §5 |
 //! | `line/deformation.rs` | exact log-kernel influence coefficients (piecewise-linear pressure) | §5 |
 //! | `line/reynolds.rs` | the discrete generalised Reynolds system, load balance, cavitation; its Jacobian; the pressure unknowns and the Newton step | §5 |
-//! | `line/solver.rs` | [`LineSolver`]: the Newton iteration on the pressures; [`FilmSolution`] | §5, §7 |
+//! | `line/solver.rs` | [`LineSolver`]: the Newton iteration on the pressures; [`LineSolution`] | §5, §7 |
 //! | `line/coupling.rs` | [`LineSolver`]'s side of the outer iteration: the energy sweep over the grid, Newton after each update | §5 |
 //! | `line/fallbacks.rs` | fallbacks of a failed solve: a finer film, a coarser grid, continuation in speed | §5 |
 //! | `line/attempt.rs` | where the fallbacks stand: the film that holds the solution, the update budget | §5 |
 //! | `line/ladder.rs` | [`film_ladder`]: the finer films a failed thermal film moves to (11 → 21 → 41), for the solver and the chain | §5 |
-//! | `line/error.rs` | [`TehlError`]: why a line solve failed | §5 |
+//! | `line/error.rs` | [`LineError`]: why a line solve failed | §5 |
 //! | `line/report.rs` | [`LineReport`]: a solve in engineering units next to the reference formulas | §5 |
 //! | `line/map.rs` | [`map::run_map`]: the solver over the (u_e, SR) plane (`gearsweep tehl map`) | §5 |
 //! | `point/dcfft.rs` | Boussinesq deformation by DC-FFT (zero-padded FFT convolution) | §6 |
@@ -64,19 +64,20 @@
 //!
 //! ```
 //! use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
-//! use gearsweep::tehl::{LineContact, LineSolver, Lubricant};
+//! use gearsweep::tehl::{LineContact, LineSolver, Lubricant, Start, Temperature};
 //! let lub = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
 //! let mut solver = LineSolver::new(&TehlConfig::default()); // all buffers, once
 //! let contact = LineContact { load_n_per_m: 531e3, radius_m: 0.0279, u_e: 2.6502, u_s: 1.1992 };
 //! // warm: start from the previous contact's solution (falls back to Hertz the first time)
-//! let (film, k_oil) = solver.solve_with_stiffness(&contact, &lub, true, true)?;
+//! let (film, k_oil) =
+//!     solver.solve_with_stiffness(&contact, &lub, Temperature::Thermal, Start::Warm)?;
 //! println!("{} {} {} {}", film.h_c_m, film.dt_flash_k, film.traction, k_oil);
 //! assert!(film.p_max_pa > 0.8e9 && film.p_max_pa < 0.9e9); // about the Hertz 0.82 GPa
 //! assert!(film.dt_flash_k > 0.0 && k_oil > 0.0);
-//! # Ok::<(), gearsweep::tehl::TehlError>(())
+//! # Ok::<(), gearsweep::tehl::LineError>(())
 //! ```
 //!
-//! A solve allocates nothing; failures are [`TehlError`] and [`PointError`] values with the
+//! A solve allocates nothing; failures are [`LineError`] and [`PointError`] values with the
 //! operating point and the last residuals, never panics.
 
 pub mod film;
@@ -84,9 +85,10 @@ pub mod line;
 pub mod point;
 pub mod reference;
 
-pub use film::{HeatBudget, LineContact, Lubricant, PointContact, ReportSummary, ThermalProgress};
+pub use film::{FilmResult, ThermalProgress};
+pub use film::{HeatBudget, LineContact, Lubricant, PointContact, ReportSummary, Temperature};
 pub use line::map;
 pub use line::{film_ladder, finer_film, first_film_with, on_film, rule_layers, thermal_loading};
-pub use line::{FilmProfiles, FilmSolution, LineReport, LineSolver, TehlError};
+pub use line::{FilmProfiles, LineError, LineReport, LineSolution, LineSolver, Start};
 pub use point::{CycleRecord, FilmMinimum, GridUsed, PointError, PointProfiles, PointReport};
 pub use point::{PointSolution, PointSolver};

@@ -6,7 +6,7 @@
 //! iteration is `ThermalDiverged`, a film that heats without bound a `ThermalRunaway`.
 
 use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
-use gearsweep::tehl::{LineContact, LineSolver, Lubricant, TehlError};
+use gearsweep::tehl::{LineContact, LineError, LineSolver, Lubricant, Temperature};
 
 fn lubricant() -> Lubricant {
     Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default())
@@ -38,7 +38,7 @@ fn check_corners(speeds: &[f64]) {
                     u_s: sr * u_e,
                 };
                 let f = s
-                    .solve(&c, &lub, true)
+                    .solve(&c, &lub, Temperature::Thermal)
                     .unwrap_or_else(|e| panic!("{c:?}: {e}"));
                 assert!(f.p_hertz_pa < 2.0e9);
                 assert!(f.heat.imbalance().abs() < 0.01, "{c:?}: heat {:?}", f.heat);
@@ -69,9 +69,9 @@ fn a_stopped_iteration_is_a_divergence() {
         u_e: 10.0,
         u_s: 5.0,
     };
-    match s.solve(&c, &lubricant(), true) {
-        Err(e @ TehlError::ThermalDiverged { .. }) => {
-            let TehlError::ThermalDiverged {
+    match s.solve(&c, &lubricant(), Temperature::Thermal) {
+        Err(e @ LineError::ThermalDiverged { .. }) => {
+            let LineError::ThermalDiverged {
                 updates,
                 reason,
                 change_k,
@@ -110,13 +110,13 @@ fn a_film_hotter_than_the_limit_is_a_runaway() {
         u_e: 2.65,
         u_s: 2.65,
     };
-    let e = s.solve(&c, &lubricant(), true).unwrap_err();
+    let e = s.solve(&c, &lubricant(), Temperature::Thermal).unwrap_err();
     let last = match &e {
-        TehlError::ContinuationFailed { last, .. } => last.as_ref(),
+        LineError::ContinuationFailed { last, .. } => last.as_ref(),
         other => other,
     };
     assert!(
-        matches!(last, TehlError::ThermalRunaway { limit_k, .. } if *limit_k == 320.0),
+        matches!(last, LineError::ThermalRunaway { limit_k, .. } if *limit_k == 320.0),
         "{e}"
     );
     assert!(e.to_string().contains("thermal runaway"), "{e}");
@@ -177,8 +177,8 @@ fn a_station_without_a_root_is_a_divergence_and_a_finer_film_solves_it() {
         u_s: -0.8399,
     };
     let (lub, mut s) = direct_solver(&["tehl.film_layers=11"], 200);
-    match s.solve(&c, &lub, true) {
-        Err(TehlError::ThermalDiverged {
+    match s.solve(&c, &lub, Temperature::Thermal) {
+        Err(LineError::ThermalDiverged {
             reason,
             station_residual_k,
             change_k,
@@ -191,11 +191,11 @@ fn a_station_without_a_root_is_a_divergence_and_a_finer_film_solves_it() {
     }
     let (lub, mut s) = direct_solver(&["tehl.film_layers=21"], 200);
     let f21 = s
-        .solve(&c, &lub, true)
+        .solve(&c, &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("21 layers: {e}"));
     let (lub, mut s) = direct_solver(&["tehl.film_layers=41"], 200);
     let f41 = s
-        .solve(&c, &lub, true)
+        .solve(&c, &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("41 layers: {e}"));
     let rel = |a: f64, b: f64| (a / b - 1.0).abs();
     eprintln!(
@@ -215,7 +215,7 @@ fn a_station_without_a_root_is_a_divergence_and_a_finer_film_solves_it() {
     );
     let (lub, mut s) = seed_solver(&[]);
     let f = s
-        .solve(&c, &lub, true)
+        .solve(&c, &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("default ladder: {e}"));
     assert!(f.thermal_updates <= 60 && f.residual_t_k < 1e-3, "{f:?}");
     assert!(f.heat.imbalance().abs() < 1e-5, "heat {:?}", f.heat);
@@ -228,10 +228,10 @@ fn a_station_without_a_root_is_a_divergence_and_a_finer_film_solves_it() {
 #[test]
 fn a_limited_film_starts_from_the_unlimited_one() {
     let (lub, mut s) = direct_solver(&["lubricant.limiting_shear=true"], 200);
-    for (u_e, u_s, thermal) in [
-        (30.0, 0.0, false),
-        (50.732, -10.971, false),
-        (10.0, 2.0, true),
+    for (u_e, u_s, temperature) in [
+        (30.0, 0.0, Temperature::Isothermal),
+        (50.732, -10.971, Temperature::Isothermal),
+        (10.0, 2.0, Temperature::Thermal),
     ] {
         let c = LineContact {
             load_n_per_m: 536.7e3,
@@ -240,7 +240,7 @@ fn a_limited_film_starts_from_the_unlimited_one() {
             u_s,
         };
         let f = s
-            .solve(&c, &lub, thermal)
+            .solve(&c, &lub, temperature)
             .unwrap_or_else(|e| panic!("u_e {u_e}, u_s {u_s}: {e}"));
         assert!(f.h_min_m > 0.0 && f.continuation_steps == 0, "{f:?}");
     }

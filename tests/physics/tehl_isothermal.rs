@@ -7,12 +7,16 @@ use gearsweep::config::{LubricantConfig, Rheology, SolidsConfig, TehlConfig};
 use gearsweep::tehl::reference::{
     contact_for, groups, isothermal_cases, martin_h_min, moes_h_c_m, pan_hamrock,
 };
-use gearsweep::tehl::{FilmSolution, LineContact, LineSolver, Lubricant, TehlError};
+use gearsweep::tehl::{
+    LineContact, LineError, LineSolution, LineSolver, Lubricant, Start, Temperature,
+};
 
-fn solve(c: &LineContact, lub: &LubricantConfig, cfg: &TehlConfig) -> (FilmSolution, LineSolver) {
+fn solve(c: &LineContact, lub: &LubricantConfig, cfg: &TehlConfig) -> (LineSolution, LineSolver) {
     let l = Lubricant::new(lub, &SolidsConfig::default());
     let mut s = LineSolver::new(cfg);
-    let f = s.solve(c, &l, false).unwrap_or_else(|e| panic!("{e}"));
+    let f = s
+        .solve(c, &l, Temperature::Isothermal)
+        .unwrap_or_else(|e| panic!("{e}"));
     (f, s)
 }
 
@@ -131,7 +135,7 @@ fn martin_rigid_isoviscous_film() {
         u_s: 0.0,
     };
     let mut s = LineSolver::new(&cfg);
-    let f = s.solve(&c, &lub, false).unwrap();
+    let f = s.solve(&c, &lub, Temperature::Isothermal).unwrap();
     let exact = martin_h_min(1e4, 0.02, 0.08, 1.0);
     assert!(
         (f.h_min_m / exact - 1.0).abs() < 0.01,
@@ -202,9 +206,9 @@ fn warm_start_reaches_the_cold_solution() {
         u_s: 1.15,
     };
     let mut s = LineSolver::new(&TehlConfig::default());
-    let cold = s.solve(&b, &lub, false).unwrap();
-    s.solve(&a, &lub, false).unwrap();
-    let warm = s.solve_warm(&b, &lub, false).unwrap();
+    let cold = s.solve(&b, &lub, Temperature::Isothermal).unwrap();
+    s.solve(&a, &lub, Temperature::Isothermal).unwrap();
+    let warm = s.solve_warm(&b, &lub, Temperature::Isothermal).unwrap();
     assert!((warm.h_c_m / cold.h_c_m - 1.0).abs() < 1e-4);
     assert!(
         (warm.traction / cold.traction - 1.0).abs() < 1e-3,
@@ -232,7 +236,9 @@ fn tangent_oil_stiffness_exceeds_the_secant() {
         u_s: 1.1992,
     };
     let mut s = LineSolver::new(&TehlConfig::default());
-    let (f, k) = s.solve_with_tangent(&c, &lub, false).unwrap();
+    let (f, k) = s
+        .solve_with_tangent(&c, &lub, Temperature::Isothermal)
+        .unwrap();
     assert!(
         k > 2.0 * f.k_oil_secant_n_per_m2,
         "{k} vs {}",
@@ -256,14 +262,20 @@ fn stiffness_mode_follows_the_settings() {
         u_s: 1.1992,
     };
     let mut secant = LineSolver::new(&TehlConfig::default());
-    let (f, k) = secant.solve_with_stiffness(&c, &lub, false, false).unwrap();
+    let (f, k) = secant
+        .solve_with_stiffness(&c, &lub, Temperature::Isothermal, Start::Cold)
+        .unwrap();
     assert_eq!(k, f.k_oil_secant_n_per_m2);
     let mut tangent = LineSolver::new(&TehlConfig {
         oil_stiffness: gearsweep::config::OilStiffness::Tangent,
         ..TehlConfig::default()
     });
-    let (g, kt) = tangent.solve_with_stiffness(&c, &lub, false, true).unwrap();
-    let (_, expect) = secant.solve_with_tangent(&c, &lub, false).unwrap();
+    let (g, kt) = tangent
+        .solve_with_stiffness(&c, &lub, Temperature::Isothermal, Start::Warm)
+        .unwrap();
+    let (_, expect) = secant
+        .solve_with_tangent(&c, &lub, Temperature::Isothermal)
+        .unwrap();
     assert!((kt / expect - 1.0).abs() < 1e-4 && (g.h_c_m / f.h_c_m - 1.0).abs() < 1e-6);
 }
 
@@ -294,8 +306,8 @@ fn bad_contacts_are_errors_not_panics() {
         },
     ] {
         assert!(matches!(
-            s.solve(&bad, &lub, false),
-            Err(TehlError::InvalidInput { .. })
+            s.solve(&bad, &lub, Temperature::Isothermal),
+            Err(LineError::InvalidInput { .. })
         ));
     }
 }
@@ -318,9 +330,9 @@ fn non_convergence_reports_its_residuals() {
         u_e: 2.0,
         u_s: 0.5,
     };
-    match s.solve(&c, &lub, false) {
-        Err(e @ TehlError::NotConverged { .. }) => {
-            let TehlError::NotConverged {
+    match s.solve(&c, &lub, Temperature::Isothermal) {
+        Err(e @ LineError::NotConverged { .. }) => {
+            let LineError::NotConverged {
                 iterations,
                 residual_p,
                 step_p,
@@ -340,10 +352,10 @@ fn non_convergence_reports_its_residuals() {
         continuation: true,
         ..cfg
     });
-    match s.solve(&c, &lub, false) {
-        Err(TehlError::ContinuationFailed { direct, .. }) => {
+    match s.solve(&c, &lub, Temperature::Isothermal) {
+        Err(LineError::ContinuationFailed { direct, .. }) => {
             assert!(
-                matches!(*direct, TehlError::NotConverged { iterations: 3, .. }),
+                matches!(*direct, LineError::NotConverged { iterations: 3, .. }),
                 "{direct:?}"
             );
         }

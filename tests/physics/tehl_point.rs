@@ -14,7 +14,9 @@ use gearsweep::tehl::reference::{
     hamrock_dowson, nijenbanning, point_groups, point_heavy_case, point_isothermal_cases,
     study_point_cases, Expected, PointCase, POINT_HERTZ_TOL,
 };
-use gearsweep::tehl::{LineSolver, Lubricant, PointContact, PointSolution, PointSolver};
+use gearsweep::tehl::{
+    LineSolver, Lubricant, PointContact, PointSolution, PointSolver, Temperature,
+};
 
 fn small_grid() -> TehlConfig {
     let mut cfg = TehlConfig::default();
@@ -67,7 +69,7 @@ fn isothermal_grid_matches_hamrock_dowson_or_nijenbanning() {
     assert!(cases.len() >= 10);
     for c in &cases {
         let lub = Lubricant::new(&c.lubricant, &c.solids);
-        let f = s.solve(&c.contact, &lub, false).unwrap();
+        let f = s.solve(&c.contact, &lub, Temperature::Isothermal).unwrap();
         assert_film_bands(&c.name, &f, &film_references(c, &lub));
         let load = f.load_integral_n / c.contact.load_n - 1.0;
         assert!(load.abs() <= 1e-6, "{}: load integral {load:e}", c.name);
@@ -107,7 +109,7 @@ fn check_grid_convergence(nodes: [usize; 3]) {
             cfg.point.nodes = n;
             let tol_load = cfg.point.tolerance_load;
             let f = PointSolver::new(&cfg)
-                .solve(&c.contact, &lub, false)
+                .solve(&c.contact, &lub, Temperature::Isothermal)
                 .unwrap_or_else(|e| panic!("{} on {n} nodes: {e}", c.name));
             println!(
                 "{} {n} nodes: {} cycles, {:.1} work units, h_c {:.5} μm, h_min {:.5} μm",
@@ -181,11 +183,11 @@ fn the_load_step_changes_the_iteration_not_the_film() {
         let lub = Lubricant::new(&c.lubricant, &c.solids);
         let mut cfg = small_grid();
         let with = PointSolver::new(&cfg)
-            .solve(&c.contact, &lub, false)
+            .solve(&c.contact, &lub, Temperature::Isothermal)
             .unwrap();
         cfg.point.load_step = false;
         let without = PointSolver::new(&cfg)
-            .solve(&c.contact, &lub, false)
+            .solve(&c.contact, &lub, Temperature::Isothermal)
             .unwrap();
         for (what, a, b) in [
             ("h_c", with.h_c_m, without.h_c_m),
@@ -209,7 +211,7 @@ fn heavy_load_central_pressure_tends_to_hertz() {
     let c = point_heavy_case();
     let lub = Lubricant::new(&c.lubricant, &c.solids);
     let mut s = PointSolver::new(&TehlConfig::default());
-    let f = s.solve(&c.contact, &lub, false).unwrap();
+    let f = s.solve(&c.contact, &lub, Temperature::Isothermal).unwrap();
     let dev = f.p_center_pa / f.p_hertz_pa - 1.0;
     assert!(dev.abs() <= POINT_HERTZ_TOL, "p(0)/p_H − 1 = {dev:+.4}");
 }
@@ -223,13 +225,17 @@ fn full_multigrid_reaches_discretisation_accuracy() {
     let c = &point_isothermal_cases()[7];
     let lub = Lubricant::new(&c.lubricant, &c.solids);
     let mut fine = PointSolver::new(&TehlConfig::default());
-    let f = fine.solve(&c.contact, &lub, false).unwrap();
+    let f = fine
+        .solve(&c.contact, &lub, Temperature::Isothermal)
+        .unwrap();
     let hist = fine.history();
     let top: Vec<_> = hist.iter().filter(|r| r.nodes == 129).collect();
     let fmg = top[TehlConfig::default().point.fmg_cycles - 1];
     let h_ref = f.h_c_m / top.last().unwrap().h_c_over_ref;
     let mut coarse = PointSolver::new(&small_grid());
-    let g = coarse.solve(&c.contact, &lub, false).unwrap();
+    let g = coarse
+        .solve(&c.contact, &lub, Temperature::Isothermal)
+        .unwrap();
     let disc = (f.h_c_m - g.h_c_m).abs() / 3.0;
     let alg = (fmg.h_c_over_ref * h_ref - f.h_c_m).abs();
     assert!(
@@ -262,12 +268,14 @@ fn centre_line_tends_to_the_line_solver() {
             u_e: 2.6502,
             u_s: 0.0,
         };
-        let f = point.solve(&c, &lub, false).unwrap();
+        let f = point.solve(&c, &lub, Temperature::Isothermal).unwrap();
         let pr = point.profiles();
         let (nx, jc) = (pr.x_m.len(), pr.y_m.len() / 2);
         let dx = pr.x_m[1] - pr.x_m[0];
         let w: f64 = (0..nx).map(|i| pr.p_pa[jc * nx + i]).sum::<f64>() * dx;
-        let l = line.solve(&c.centre_line(w), &lub, false).unwrap();
+        let l = line
+            .solve(&c.centre_line(w), &lub, Temperature::Isothermal)
+            .unwrap();
         let dev = f.h_c_m / l.h_c_m - 1.0;
         assert!(dev.abs() < tol, "R_y/R_x = {ratio}: h_c {dev:+.4}");
         devs.push(dev.abs());
@@ -284,8 +292,8 @@ fn thermal_solve_balances_its_heat() {
     let lub = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
     let (_, c) = study_point_cases(10.0)[0];
     let mut s = PointSolver::new(&small_grid());
-    let iso = s.solve(&c, &lub, false).unwrap();
-    let th = s.solve(&c, &lub, true).unwrap();
+    let iso = s.solve(&c, &lub, Temperature::Isothermal).unwrap();
+    let th = s.solve(&c, &lub, Temperature::Thermal).unwrap();
     let b = th.heat;
     let out = b.to_solids_w_per_m + b.convected_w_per_m;
     assert!((out / b.generated_w_per_m - 1.0).abs() < 0.05, "{b:?}");

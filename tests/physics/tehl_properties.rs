@@ -2,7 +2,7 @@
 //! balance, p ≥ 0, h > 0, h_min ≤ h_c, traction following the sliding direction.
 
 use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
-use gearsweep::tehl::{LineContact, LineSolver, Lubricant};
+use gearsweep::tehl::{LineContact, LineSolver, Lubricant, Temperature};
 use proptest::prelude::*;
 
 proptest! {
@@ -22,7 +22,7 @@ proptest! {
         let u_e = ln_ue.exp();
         let c = LineContact { load_n_per_m: w * 1e3, radius_m: r * 1e-3, u_e, u_s: sr * u_e };
         let mut s = LineSolver::new(&TehlConfig::default());
-        let f = s.solve(&c, &lub, false).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let f = s.solve(&c, &lub, Temperature::Isothermal).map_err(|e| TestCaseError::fail(e.to_string()))?;
         prop_assert!((f.load_integral_n_per_m / c.load_n_per_m - 1.0).abs() < 1e-6);
         prop_assert!(s.pressure().iter().all(|&p| p >= 0.0));
         prop_assert!(s.film_thickness().iter().all(|&h| h > 0.0));

@@ -8,7 +8,7 @@ use gearsweep::tehl::reference::{
     blok_flash, gupta_factor, murch_wilson_factor, study_cases, thermal_loading, BLOK_FACTOR,
     ROLLING_REDUCTION_BAND, SLIDING_OVER_GUPTA,
 };
-use gearsweep::tehl::{FilmSolution, LineContact, LineSolver, Lubricant};
+use gearsweep::tehl::{LineContact, LineSolution, LineSolver, Lubricant, Temperature};
 
 fn lubricant() -> Lubricant {
     Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default())
@@ -25,10 +25,14 @@ fn contact(u_e: f64, sr: f64) -> LineContact {
     }
 }
 
-fn pair(s: &mut LineSolver, c: &LineContact) -> (FilmSolution, FilmSolution) {
+fn pair(s: &mut LineSolver, c: &LineContact) -> (LineSolution, LineSolution) {
     let lub = lubricant();
-    let iso = s.solve(c, &lub, false).unwrap_or_else(|e| panic!("{e}"));
-    let th = s.solve(c, &lub, true).unwrap_or_else(|e| panic!("{e}"));
+    let iso = s
+        .solve(c, &lub, Temperature::Isothermal)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let th = s
+        .solve(c, &lub, Temperature::Thermal)
+        .unwrap_or_else(|e| panic!("{e}"));
     (iso, th)
 }
 
@@ -86,7 +90,9 @@ fn flash_temperature_grows_with_sliding_and_matches_blok() {
     let mut rolling = 0.0;
     for sr in [0.0, 0.25, 0.4525, 1.0] {
         let c = contact(2.6502, sr);
-        let f = s.solve(&c, &lub, true).unwrap_or_else(|e| panic!("{e}"));
+        let f = s
+            .solve(&c, &lub, Temperature::Thermal)
+            .unwrap_or_else(|e| panic!("{e}"));
         assert!(
             f.dt_flash_k > last,
             "SR {sr}: {} after {last}",
@@ -121,7 +127,9 @@ fn flash_temperature_grows_with_sliding_and_matches_blok() {
 fn heat_budget_closes() {
     let lub = lubricant();
     let mut s = LineSolver::new(&TehlConfig::default());
-    let f = s.solve(&contact(2.6502, 0.4525), &lub, true).unwrap();
+    let f = s
+        .solve(&contact(2.6502, 0.4525), &lub, Temperature::Thermal)
+        .unwrap();
     assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
     // frictional power is the bulk of the heat: μ w′ |u_s| within 10 % of the generated heat
     let power = f.traction * 531e3 * 0.4525 * 2.6502;
@@ -138,7 +146,7 @@ fn the_studys_operating_points() {
     let mut s = LineSolver::new(&TehlConfig::default());
     for case in study_cases() {
         let f = s
-            .solve(&case.contact, &lub, true)
+            .solve(&case.contact, &lub, Temperature::Thermal)
             .unwrap_or_else(|e| panic!("{e}"));
         let p = f.p_max_pa * 1e-9;
         assert!(
@@ -182,7 +190,7 @@ fn the_layer_rule_starts_on_the_film_the_loading_asks_for() {
     let c = contact(10.0, 0.5);
     let mut ruled = LineSolver::new(&TehlConfig::default());
     let f = ruled
-        .solve(&c, &lub, true)
+        .solve(&c, &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(f.nodes[1], 21, "{f:?}");
     let on21 = TehlConfig {
@@ -191,14 +199,14 @@ fn the_layer_rule_starts_on_the_film_the_loading_asks_for() {
         ..TehlConfig::default()
     };
     let d = LineSolver::new(&on21)
-        .solve(&c, &lub, true)
+        .solve(&c, &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
         (f.h_c_m, f.dt_flash_k, f.thermal_updates),
         (d.h_c_m, d.dt_flash_k, d.thermal_updates)
     );
     let slow = ruled
-        .solve(&contact(2.65, 0.5), &lub, true)
+        .solve(&contact(2.65, 0.5), &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(slow.nodes[1], 11);
     let off = TehlConfig {
@@ -207,7 +215,7 @@ fn the_layer_rule_starts_on_the_film_the_loading_asks_for() {
     };
     let mut unruled = LineSolver::new(&off);
     let u = unruled
-        .solve(&c, &lub, true)
+        .solve(&c, &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(u.nodes[1], 11, "{u:?}");
     eprintln!(
@@ -233,7 +241,7 @@ fn the_cold_solve_at_50_m_per_s_converges_directly_near_the_81_layer_film() {
     let lub = lubricant();
     let c = contact(50.0, 0.5);
     let f = LineSolver::new(&TehlConfig::default())
-        .solve(&c, &lub, true)
+        .solve(&c, &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((f.nodes[1], f.continuation_steps), (41, 0), "{f:?}");
     assert!(f.thermal_updates <= 40, "{f:?}");
@@ -245,7 +253,7 @@ fn the_cold_solve_at_50_m_per_s_converges_directly_near_the_81_layer_film() {
         ..TehlConfig::default()
     };
     let r = LineSolver::new(&fine)
-        .solve(&c, &lub, true)
+        .solve(&c, &lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("81 layers: {e}"));
     for (what, a, b) in [
         ("h_c", f.h_c_m, r.h_c_m),
@@ -267,8 +275,8 @@ fn a_thermal_warm_start_from_the_same_contact_takes_one_update() {
     let c = contact(30.0, 0.5);
     let lub = lubricant();
     let mut s = LineSolver::new(&TehlConfig::default());
-    let cold = s.solve(&c, &lub, true).unwrap();
-    let warm = s.solve_warm(&c, &lub, true).unwrap();
+    let cold = s.solve(&c, &lub, Temperature::Thermal).unwrap();
+    let warm = s.solve_warm(&c, &lub, Temperature::Thermal).unwrap();
     assert_eq!(warm.nodes[1], 41);
     assert!(
         warm.thermal_updates <= 2,

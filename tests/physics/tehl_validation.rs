@@ -12,15 +12,15 @@ use gearsweep::tehl::reference::{
     blok_flash, gupta_factor, inlet_benchmark_cases, murch_wilson_factor, thermal_cases,
     thermal_loading, ThermalCase, BLOK_FACTOR, ROLLING_REDUCTION_BAND, SLIDING_OVER_GUPTA,
 };
-use gearsweep::tehl::{FilmSolution, LineContact, LineSolver, Lubricant};
+use gearsweep::tehl::{LineContact, LineSolution, LineSolver, Lubricant, Temperature};
 
 /// Isothermal and thermal solutions of `c`.
-fn pair(s: &mut LineSolver, c: &LineContact, lub: &Lubricant) -> (FilmSolution, FilmSolution) {
+fn pair(s: &mut LineSolver, c: &LineContact, lub: &Lubricant) -> (LineSolution, LineSolution) {
     let iso = s
-        .solve(c, lub, false)
+        .solve(c, lub, Temperature::Isothermal)
         .unwrap_or_else(|e| panic!("{c:?}: {e}"));
     let th = s
-        .solve(c, lub, true)
+        .solve(c, lub, Temperature::Thermal)
         .unwrap_or_else(|e| panic!("{c:?}: {e}"));
     (iso, th)
 }

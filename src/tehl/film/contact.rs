@@ -1,5 +1,6 @@
-//! The operating point of one contact as the solvers take it (MODEL.md §3, §5): load per
-//! unit length, equivalent radius and the two surface speeds. Input only: no solver state.
+//! The operating point of one contact as the solvers take it (MODEL.md §3, §5, §6): load
+//! (per unit length), radii and the two surface speeds, and whether its temperatures are
+//! solved ([`Temperature`]). Input only: no solver state.
 
 use serde::{Deserialize, Serialize};
 
@@ -97,5 +98,31 @@ impl PointContact {
             u_e: self.u_e,
             u_s: self.u_s,
         }
+    }
+}
+
+/// Whether a solve computes the film's temperatures or keeps it at T0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Temperature {
+    /// The whole film at the ambient temperature T0.
+    Isothermal,
+    /// The temperatures across the film and of the surfaces solved with the pressures (the
+    /// energy equation of `thermal.rs`, MODEL.md §5).
+    Thermal,
+}
+
+impl Temperature {
+    /// `Thermal` when `thermal` (a sweep file's or a command line's flag), else `Isothermal`.
+    pub fn from_thermal(thermal: bool) -> Self {
+        if thermal {
+            Temperature::Thermal
+        } else {
+            Temperature::Isothermal
+        }
+    }
+
+    /// Whether the temperatures are solved.
+    pub fn is_thermal(self) -> bool {
+        self == Temperature::Thermal
     }
 }

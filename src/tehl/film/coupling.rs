@@ -32,7 +32,7 @@
 //!   overshoot of the acceleration: the plain step is taken and the history dropped;
 //! - G(T) itself hotter than the limit after its hottest temperature rose at every one of
 //!   the last [`RISING_UPDATES`] updates is a physical runaway
-//!   ([`TehlError::ThermalRunaway`](crate::tehl::TehlError::ThermalRunaway): the film heats faster
+//!   ([`LineError::ThermalRunaway`](crate::tehl::LineError::ThermalRunaway): the film heats faster
 //!   than it can conduct and convect the heat away at any temperature the viscosity law
 //!   covers — a Newtonian film sheared at GPa pressure does this);
 //! - a field that settles while a station of the energy equation is left at a residual above
@@ -49,7 +49,7 @@
 //!   (line: `max_thermal_updates`, `fallback_after_updates` for an attempt that has a
 //!   fallback after it, `line/fallbacks.rs`; point: `tehl.point.max_thermal_updates`) — is a
 //!   divergence of the iteration
-//!   ([`TehlError::ThermalDiverged`](crate::tehl::TehlError::ThermalDiverged),
+//!   ([`LineError::ThermalDiverged`](crate::tehl::LineError::ThermalDiverged),
 //!   [`PointError::ThermalDiverged`](crate::tehl::PointError::ThermalDiverged)), a numerical
 //!   failure with its history.
 

@@ -19,8 +19,8 @@ mod station_system;
 mod summary;
 pub mod thermal;
 
-pub use contact::{LineContact, PointContact};
+pub use contact::{LineContact, PointContact, Temperature};
 pub use coupling::ThermalProgress;
 pub use lubricant::Lubricant;
-pub use summary::ReportSummary;
+pub use summary::{rheology_name, FilmResult, ReportSummary};
 pub use thermal::HeatBudget;

@@ -4,11 +4,11 @@
 //! (an update they cannot follow is halved, up to three times), the best field's pressures
 //! and gap kept for a restart, the `TEHL_TRACE` line.
 
-use super::solver::{FilmSolution, LineSolver, NewtonProgress};
-use super::TehlError;
+use super::solver::{LineSolution, LineSolver, NewtonProgress};
+use super::LineError;
 use crate::tehl::film::coupling::{self, CoupledFilm, Coupling, CouplingParams};
 use crate::tehl::film::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
-use crate::tehl::film::{HeatBudget, Lubricant, ThermalProgress};
+use crate::tehl::film::{HeatBudget, Lubricant, Temperature, ThermalProgress};
 
 impl LineSolver {
     /// The outer temperature iteration from converged isothermal (or warm) pressures; `it`
@@ -18,7 +18,7 @@ impl LineSolver {
         lub: &Lubricant,
         it: usize,
         step: f64,
-    ) -> Result<FilmSolution, TehlError> {
+    ) -> Result<LineSolution, LineError> {
         let cfg = self.settings();
         let prm = CouplingParams {
             relaxation: cfg.thermal_relaxation,
@@ -40,18 +40,20 @@ impl LineSolver {
     /// Converge the pressures after a temperature update; if that breaks down (the update
     /// went too far for the pressures to follow), restore the pressures, halve the
     /// temperature update and retry, up to three times. Returns the last Newton step.
-    fn pressure_at_new_temperature(&mut self, lub: &Lubricant, tol: f64) -> Result<f64, TehlError> {
+    fn pressure_at_new_temperature(&mut self, lub: &Lubricant, tol: f64) -> Result<f64, LineError> {
         self.reynolds.save(&mut self.heat.entry);
         let mut attempt = 0;
         loop {
             let mut it = self.newton.iterations;
-            let outcome = match self.evaluate(lub, true) {
-                Some(mut merit) => self.newton_loop(lub, true, &mut it, &mut merit, tol),
+            let outcome = match self.evaluate(lub, Temperature::Thermal) {
+                Some(mut merit) => {
+                    self.newton_loop(lub, Temperature::Thermal, &mut it, &mut merit, tol)
+                }
                 None => Err(self.breakdown(it, "film not positive after temperature update")),
             };
             self.newton.iterations = it;
             match outcome {
-                Err(TehlError::Breakdown { .. }) if attempt < 3 => {
+                Err(LineError::Breakdown { .. }) if attempt < 3 => {
                     attempt += 1;
                     self.reynolds.restore(&self.heat.entry);
                     let heat = &mut self.heat;
@@ -64,8 +66,8 @@ impl LineSolver {
 }
 
 impl CoupledFilm for LineSolver {
-    type Solution = FilmSolution;
-    type Error = TehlError;
+    type Solution = LineSolution;
+    type Error = LineError;
 
     fn parts(&mut self) -> (&mut Coupling, &mut [f64]) {
         (&mut self.heat.outer, &mut self.heat.temp)
@@ -97,12 +99,12 @@ impl CoupledFilm for LineSolver {
     /// Back to the best field's pressures (and the film and fluxes they give).
     fn restore_pressures(&mut self, lub: &Lubricant) -> bool {
         self.reynolds.restore(&self.heat.best);
-        self.evaluate(lub, true);
+        self.evaluate(lub, Temperature::Thermal);
         self.newton.step = 0.0;
         self.newton.step < self.settings().tolerance_p
     }
 
-    fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, TehlError> {
+    fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, LineError> {
         let tol_p = self.settings().tolerance_p;
         let tol = tol_p.max(1e-4 * change.min(1.0));
         // (the step Newton returns is the one Reynolds keeps as its last)
@@ -110,10 +112,10 @@ impl CoupledFilm for LineSolver {
         Ok(self.newton.step < tol_p)
     }
 
-    fn restartable(e: &TehlError) -> bool {
+    fn restartable(e: &LineError) -> bool {
         matches!(
             e,
-            TehlError::Breakdown { .. } | TehlError::NotConverged { .. }
+            LineError::Breakdown { .. } | LineError::NotConverged { .. }
         )
     }
 
@@ -122,15 +124,15 @@ impl CoupledFilm for LineSolver {
         lub: &Lubricant,
         updates: usize,
         change: f64,
-    ) -> (FilmSolution, HeatBudget) {
+    ) -> (LineSolution, HeatBudget) {
         let NewtonProgress { iterations, step } = self.newton;
-        let sol = self.finish(lub, true, iterations, updates, step, change);
+        let sol = self.finish(lub, Temperature::Thermal, iterations, updates, step, change);
         (sol, sol.heat)
     }
 
-    fn diverged(&self, p: &ThermalProgress, reason: &'static str) -> TehlError {
+    fn diverged(&self, p: &ThermalProgress, reason: &'static str) -> LineError {
         let c = self.grid.contact();
-        TehlError::ThermalDiverged {
+        LineError::ThermalDiverged {
             updates: p.updates,
             reason,
             change_k: p.change_k,
@@ -146,9 +148,9 @@ impl CoupledFilm for LineSolver {
         }
     }
 
-    fn runaway(&self, _updates: usize, hottest: f64) -> TehlError {
+    fn runaway(&self, _updates: usize, hottest: f64) -> LineError {
         let c = self.grid.contact();
-        TehlError::ThermalRunaway {
+        LineError::ThermalRunaway {
             iteration: self.newton.iterations,
             max_temperature_k: hottest,
             limit_k: self.settings().max_temperature_k,

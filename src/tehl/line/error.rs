@@ -1,10 +1,10 @@
-//! Why a line-contact solve failed ([`TehlError`], MODEL.md §5): the operating point and the
+//! Why a line-contact solve failed ([`LineError`], MODEL.md §5): the operating point and the
 //! last residuals of every failure, never a panic.
 
 /// Why a line-contact solve failed. Never a panic: every failure is one of these, with the
 /// operating point and the last residuals.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum TehlError {
+pub enum LineError {
     /// The contact cannot be solved as given.
     #[error("invalid line contact: {field} = {value}: {reason}")]
     InvalidInput {
@@ -107,9 +107,9 @@ pub enum TehlError {
         /// Solves tried.
         steps: usize,
         /// Why the direct solve failed.
-        direct: Box<TehlError>,
+        direct: Box<LineError>,
         /// The last failure of the continuation.
-        last: Box<TehlError>,
+        last: Box<LineError>,
     },
     /// A physical thermal runaway: the film temperature rose at every one of the last
     /// `coupling::RISING_UPDATES` updates and passed `tehl.max_temperature_k` (the film

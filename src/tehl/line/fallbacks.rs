@@ -40,12 +40,12 @@
 //! Every direct failure that is numerical (or a runaway, whose first-sweep test can be passed
 //! by a continuation that reaches the contact below the temperature limit) is retried this
 //! way when `tehl.continuation` is on; a continuation that does not reach the contact is
-//! [`TehlError::ContinuationFailed`], with the direct failure and the last one.
+//! [`LineError::ContinuationFailed`], with the direct failure and the last one.
 
 use super::ladder;
-use super::solver::LineSolver;
-use super::{FilmSolution, TehlError};
-use crate::tehl::film::{LineContact, Lubricant};
+use super::solver::{LineSolver, Start};
+use super::{LineError, LineSolution};
+use crate::tehl::film::{LineContact, Lubricant, Temperature};
 
 /// The slowest fraction of the target speeds a continuation starts from.
 pub const SMALLEST_FRACTION: f64 = 1.0 / 64.0;
@@ -59,16 +59,16 @@ const SMALLEST_RATIO: f64 = 1.02;
 /// Continuation steps at most.
 const MAX_STEPS: usize = 40;
 
-impl TehlError {
+impl LineError {
     /// Whether a continuation may reach the contact: numerical failures and runaways (not
     /// invalid input, not a failed continuation).
     pub fn retry_by_continuation(&self) -> bool {
         matches!(
             self,
-            TehlError::NotConverged { .. }
-                | TehlError::Breakdown { .. }
-                | TehlError::ThermalDiverged { .. }
-                | TehlError::ThermalRunaway { .. }
+            LineError::NotConverged { .. }
+                | LineError::Breakdown { .. }
+                | LineError::ThermalDiverged { .. }
+                | LineError::ThermalRunaway { .. }
         )
     }
 }
@@ -81,15 +81,15 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-    ) -> Option<FilmSolution> {
+        temperature: Temperature,
+    ) -> Option<LineSolution> {
         let mut coarse = self.coarse.take()?;
-        let outcome = match coarse.solve_robust(c, lub, thermal, false) {
+        let outcome = match coarse.solve_robust(c, lub, temperature, Start::Cold) {
             Err(_) => None,
-            Ok(_) => self.solve_started_at(coarse.current(), c, lub, thermal),
+            Ok(_) => self.solve_started_at(coarse.current(), c, lub, temperature),
         };
         self.coarse = Some(coarse);
-        outcome.map(|sol| FilmSolution {
+        outcome.map(|sol| LineSolution {
             continuation_steps: sol.continuation_steps + 1,
             ..sol
         })
@@ -101,17 +101,20 @@ impl LineSolver {
         src: &LineSolver,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-    ) -> Option<FilmSolution> {
+        temperature: Temperature,
+    ) -> Option<LineSolution> {
         self.attempt.begin(self.settings().max_thermal_updates);
         self.warm_from(src);
-        if let Ok(sol) = self.solve_direct(c, lub, thermal, true) {
+        if let Ok(sol) = self.solve_direct(c, lub, temperature, Start::Warm) {
             return Some(sol);
         }
-        let fine = self.fine.as_deref_mut().filter(|_| thermal)?;
+        let fine = self
+            .fine
+            .as_deref_mut()
+            .filter(|_| temperature.is_thermal())?;
         fine.attempt.begin(fine.settings().max_thermal_updates);
         fine.warm_from(src);
-        let sol = fine.solve_direct(c, lub, thermal, true).ok()?;
+        let sol = fine.solve_direct(c, lub, temperature, Start::Warm).ok()?;
         self.attempt.move_to_fine();
         Some(sol)
     }
@@ -122,16 +125,16 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
+        temperature: Temperature,
         budget: usize,
-    ) -> Result<FilmSolution, TehlError> {
+    ) -> Result<LineSolution, LineError> {
         match self.fine.as_deref_mut() {
             Some(fine) if self.attempt.on_fine() => {
-                fine.solve_warm_on_current(c, lub, thermal, budget)
+                fine.solve_warm_on_current(c, lub, temperature, budget)
             }
             _ => {
                 self.attempt.set_budget(budget);
-                self.solve_direct(c, lub, thermal, true)
+                self.solve_direct(c, lub, temperature, Start::Warm)
             }
         }
     }
@@ -143,18 +146,18 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
+        temperature: Temperature,
         budget: usize,
-    ) -> Result<FilmSolution, TehlError> {
+    ) -> Result<LineSolution, LineError> {
         self.attempt.begin(budget);
-        let e = match self.solve_direct(c, lub, thermal, false) {
+        let e = match self.solve_direct(c, lub, temperature, Start::Cold) {
             Err(e) if e.retry_by_continuation() && self.attempt.reached_updates() => e,
             other => return other,
         };
         let Some(fine) = self.fine.as_deref_mut() else {
             return Err(e);
         };
-        match fine.solve_on_finer_films(c, lub, thermal, budget) {
+        match fine.solve_on_finer_films(c, lub, temperature, budget) {
             Ok(sol) => {
                 self.attempt.move_to_fine();
                 Ok(sol)
@@ -171,17 +174,17 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        warm: bool,
-    ) -> Option<Result<FilmSolution, TehlError>> {
+        start: Start,
+    ) -> Option<Result<LineSolution, LineError>> {
         let need = ladder::rule_layers(self.settings(), ladder::thermal_loading(lub, c.u_e));
         if need <= self.grid.nz() {
             return None;
         }
         let mut fine = self.fine.take()?;
-        if warm && !self.attempt.on_fine() {
+        if start == Start::Warm && !self.attempt.on_fine() {
             fine.warm_from(self);
         }
-        let outcome = fine.solve_robust(c, lub, true, warm);
+        let outcome = fine.solve_robust(c, lub, Temperature::Thermal, start);
         self.fine = Some(fine);
         if outcome.is_ok() {
             self.attempt.move_to_fine();
@@ -194,11 +197,11 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-        warm: bool,
-    ) -> Result<FilmSolution, TehlError> {
-        if thermal {
-            if let Some(outcome) = self.solve_on_rule_film(c, lub, warm) {
+        temperature: Temperature,
+        start: Start,
+    ) -> Result<LineSolution, LineError> {
+        if temperature.is_thermal() {
+            if let Some(outcome) = self.solve_on_rule_film(c, lub, start) {
                 return outcome;
             }
         }
@@ -207,18 +210,19 @@ impl LineSolver {
             self.settings().max_thermal_updates,
         );
         let continuation = self.settings().continuation;
-        let refine = thermal && self.fine.is_some();
+        let refine = temperature.is_thermal() && self.fine.is_some();
+        let warm = start == Start::Warm;
         if warm && self.attempt.on_fine() {
             let budget = if continuation { quick } else { full };
-            if let Ok(sol) = self.solve_warm_on_current(c, lub, thermal, budget) {
+            if let Ok(sol) = self.solve_warm_on_current(c, lub, temperature, budget) {
                 return Ok(sol);
             }
         }
         self.attempt
             .begin(if refine || continuation { quick } else { full });
-        let mut outcome = self.solve_direct(c, lub, thermal, warm);
+        let mut outcome = self.solve_direct(c, lub, temperature, start);
         if warm && matches!(&outcome, Err(e) if e.retry_by_continuation()) {
-            outcome = self.solve_direct(c, lub, thermal, false);
+            outcome = self.solve_direct(c, lub, temperature, Start::Cold);
         }
         let e = match outcome {
             Err(e) if e.retry_by_continuation() => e,
@@ -233,11 +237,11 @@ impl LineSolver {
                 .as_deref_mut()
                 .expect("refine implies a fine solver");
             let budget = if continuation { quick } else { full };
-            let fe = match fine.solve_on_finer_films(c, lub, thermal, budget) {
+            let fe = match fine.solve_on_finer_films(c, lub, temperature, budget) {
                 Err(fe) if fe.retry_by_continuation() => fe,
                 other => return other,
             };
-            if let Some(sol) = self.solve_via_coarse_grid(c, lub, thermal) {
+            if let Some(sol) = self.solve_via_coarse_grid(c, lub, temperature) {
                 return Ok(sol);
             }
             if !continuation {
@@ -248,13 +252,13 @@ impl LineSolver {
                 .fine
                 .as_deref_mut()
                 .expect("refine implies a fine solver");
-            return fine.continue_in_speed(c, lub, thermal, e);
+            return fine.continue_in_speed(c, lub, temperature, e);
         }
-        if let Some(sol) = self.solve_via_coarse_grid(c, lub, thermal) {
+        if let Some(sol) = self.solve_via_coarse_grid(c, lub, temperature) {
             return Ok(sol);
         }
         if continuation {
-            return self.continue_in_speed(c, lub, thermal, e);
+            return self.continue_in_speed(c, lub, temperature, e);
         }
         Err(e)
     }
@@ -264,15 +268,15 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-        direct: TehlError,
-    ) -> Result<FilmSolution, TehlError> {
+        temperature: Temperature,
+        direct: LineError,
+    ) -> Result<LineSolution, LineError> {
         let scaled = |f: f64| LineContact {
             u_e: c.u_e * f,
             u_s: c.u_s * f,
             ..*c
         };
-        let fail = |reached: f64, steps: usize, last: TehlError| TehlError::ContinuationFailed {
+        let fail = |reached: f64, steps: usize, last: LineError| LineError::ContinuationFailed {
             reached_fraction: reached,
             steps,
             direct: Box::new(direct.clone()),
@@ -288,7 +292,7 @@ impl LineSolver {
         let mut steps = 0;
         loop {
             steps += 1;
-            match self.solve_direct(&scaled(f), lub, thermal, false) {
+            match self.solve_direct(&scaled(f), lub, temperature, Start::Cold) {
                 Ok(_) => break,
                 Err(e) if f <= SMALLEST_FRACTION || !e.retry_by_continuation() => {
                     return Err(fail(0.0, steps, e));
@@ -303,9 +307,9 @@ impl LineSolver {
             steps += 1;
             self.attempt
                 .set_budget(if next >= 1.0 { full } else { quick });
-            match self.solve_direct(&scaled(next), lub, thermal, true) {
+            match self.solve_direct(&scaled(next), lub, temperature, Start::Warm) {
                 Ok(sol) if next >= 1.0 => {
-                    return Ok(FilmSolution {
+                    return Ok(LineSolution {
                         continuation_steps: steps,
                         ..sol
                     })

@@ -9,8 +9,8 @@
 //! contact makes too); a failed contact is retried by the solver's own fallbacks and recorded
 //! with its error, and the row goes on from the last converged neighbour.
 
-use super::solver::{FilmSolution, LineSolver};
-use crate::tehl::film::{LineContact, Lubricant};
+use super::solver::{LineSolution, LineSolver};
+use crate::tehl::film::{LineContact, Lubricant, Temperature};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -25,8 +25,8 @@ pub struct MapSpec {
     pub u_e: Vec<f64>,
     /// Slide-to-roll ratios SR = u_s/u_e (|SR| ≤ 2).
     pub slide_roll: Vec<f64>,
-    /// Thermal (false: isothermal).
-    pub thermal: bool,
+    /// Thermal or isothermal solves.
+    pub temperature: Temperature,
 }
 
 /// `n` values from `lo` to `hi`: geometric if `geometric` (both positive), else evenly spaced.
@@ -82,7 +82,7 @@ pub struct MapPoint {
 }
 
 impl MapPoint {
-    fn solved(u_e: f64, sr: f64, f: &FilmSolution, wall_ms: f64) -> MapPoint {
+    fn solved(u_e: f64, sr: f64, f: &LineSolution, wall_ms: f64) -> MapPoint {
         MapPoint {
             u_e_m_per_s: u_e,
             slide_roll: sr,
@@ -171,9 +171,9 @@ pub fn run_map(spec: &MapSpec, lub: &Lubricant, solver: &mut LineSolver) -> Tehl
             };
             let t = Instant::now();
             let outcome = if warm {
-                solver.solve_warm(&c, lub, spec.thermal)
+                solver.solve_warm(&c, lub, spec.temperature)
             } else {
-                solver.solve(&c, lub, spec.thermal)
+                solver.solve(&c, lub, spec.temperature)
             };
             let ms = t.elapsed().as_secs_f64() * 1e3;
             points.push(match outcome {
@@ -191,7 +191,7 @@ pub fn run_map(spec: &MapSpec, lub: &Lubricant, solver: &mut LineSolver) -> Tehl
         load_n_per_mm: spec.load_n_per_m * 1e-3,
         radius_mm: spec.radius_m * 1e3,
         p_hertz_gpa: hertz.p_h_pa * 1e-9,
-        thermal: spec.thermal,
+        thermal: spec.temperature.is_thermal(),
         converged: points.iter().filter(|p| p.converged).count(),
         u_e_m_per_s: u_e,
         slide_roll: spec.slide_roll.clone(),

@@ -15,7 +15,7 @@ mod report;
 mod reynolds;
 mod solver;
 
-pub use error::TehlError;
+pub use error::LineError;
 pub use ladder::{film_ladder, finer_film, first_film_with, on_film, rule_layers, thermal_loading};
 pub use report::LineReport;
-pub use solver::{FilmProfiles, FilmSolution, LineSolver};
+pub use solver::{FilmProfiles, LineSolution, LineSolver, Start};

@@ -2,10 +2,10 @@
 //! --json` prints it): the solution in engineering units next to the reference formulas of
 //! MODEL.md §5 (Hertz, Pan–Hamrock, Blok with the solver's traction).
 
-use super::solver::FilmSolution;
+use super::solver::LineSolution;
 use crate::config::SolidsConfig;
 use crate::tehl::film::closed_form::groups;
-use crate::tehl::film::{LineContact, Lubricant, ReportSummary};
+use crate::tehl::film::{rheology_name, FilmResult, LineContact, Lubricant, ReportSummary};
 use crate::tehl::reference::{blok_flash, pan_hamrock};
 use serde::Serialize;
 use std::fmt;
@@ -65,7 +65,7 @@ impl LineReport {
     /// The report of `f` (solved with `lub` and `solids`), wall time `wall_ms`, tangent
     /// stiffness if computed.
     pub fn new(
-        f: &FilmSolution,
+        f: &LineSolution,
         lub: &Lubricant,
         solids: &SolidsConfig,
         wall_ms: f64,
@@ -76,23 +76,10 @@ impl LineReport {
         let (ph_min, ph_c) = pan_hamrock(&gr, c.radius_m);
         let blok = blok_flash(f.traction, &c, f.a_hertz_m, solids).value;
         LineReport {
-            summary: ReportSummary {
-                p_max_gpa: f.p_max_pa * 1e-9,
-                p_hertz_gpa: f.p_hertz_pa * 1e-9,
-                a_hertz_um: f.a_hertz_m * 1e6,
-                h_c_um: f.h_c_m * 1e6,
-                h_min_um: f.h_min_m * 1e6,
-                dt_flash_k: f.dt_flash_k,
-                dt_film_k: f.dt_film_k,
-                traction: f.traction,
-                k_oil_secant_n_per_m2: f.k_oil_secant_n_per_m2,
-                converged: f.converged,
-                iterations: f.iterations,
-                wall_ms,
-            },
+            summary: f.summary(wall_ms),
             k_oil_tangent_n_per_m2: tangent,
             thermal: f.thermal,
-            rheology: format!("{:?}", f.rheology).to_lowercase(),
+            rheology: rheology_name(f.rheology),
             load_n_per_mm: c.load_n_per_m * 1e-3,
             radius_mm: c.radius_m * 1e3,
             u_e_m_per_s: c.u_e,
@@ -112,6 +99,42 @@ impl LineReport {
             pan_hamrock_h_min_um: ph_min.value * 1e6,
             blok_dt_k: blok,
         }
+    }
+}
+
+impl FilmResult for LineSolution {
+    fn p_max_pa(&self) -> f64 {
+        self.p_max_pa
+    }
+    fn p_hertz_pa(&self) -> f64 {
+        self.p_hertz_pa
+    }
+    fn a_rolling_m(&self) -> f64 {
+        self.a_hertz_m
+    }
+    fn h_c_m(&self) -> f64 {
+        self.h_c_m
+    }
+    fn h_min_m(&self) -> f64 {
+        self.h_min_m
+    }
+    fn dt_flash_k(&self) -> f64 {
+        self.dt_flash_k
+    }
+    fn dt_film_k(&self) -> f64 {
+        self.dt_film_k
+    }
+    fn traction(&self) -> f64 {
+        self.traction
+    }
+    fn k_oil_per_length_n_per_m2(&self) -> f64 {
+        self.k_oil_secant_n_per_m2
+    }
+    fn converged(&self) -> bool {
+        self.converged
+    }
+    fn iterations(&self) -> usize {
+        self.iterations
     }
 }
 

@@ -31,7 +31,7 @@
 //! (`attempt.rs`'s `Attempt`), and the warm start (`Warm`, this file).
 //!
 //! Allocation: [`LineSolver::new`] allocates every buffer for the configured grid (and the
-//! finer-film fallback solver); a solve allocates nothing. [`FilmSolution`] is a plain
+//! finer-film fallback solver); a solve allocates nothing. [`LineSolution`] is a plain
 //! summary; the profiles are read from the solver ([`LineSolver::pressure`] …) or copied out
 //! with [`LineSolver::profiles`].
 
@@ -39,23 +39,33 @@ use super::attempt::Attempt;
 use super::grid::{interpolate, locate, parabolic_max, parabolic_min, Grid};
 use super::ladder;
 use super::reynolds::{Frame, Reynolds, SavedPressures};
-use super::TehlError;
+use super::LineError;
 use crate::config::{OilStiffness, Rheology, TehlConfig};
 use crate::tehl::film::closed_form::{groups, hertz, moes_h_c};
 use crate::tehl::film::coupling::Coupling;
 use crate::tehl::film::flow::{NodeState, SweepFields, SweepInput};
 use crate::tehl::film::rheology::Column;
 use crate::tehl::film::thermal::Thermal;
-use crate::tehl::film::{HeatBudget, LineContact, Lubricant};
+use crate::tehl::film::{HeatBudget, LineContact, Lubricant, Temperature};
 use serde::Serialize;
 
 /// Newton step at which the start without the limiting shear stress is taken as converged
 /// ([`LineSolver::unlimited_start`]).
 const UNLIMITED_START_TOLERANCE: f64 = 1e-4;
 
+/// Where a line solve starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// From the Hertz pressure and T0 (the isothermal film first for a thermal solve).
+    Cold,
+    /// From the solver's last converged solution, mapped onto the new grid in X = x/a (from
+    /// Hertz when there is none): a few Newton steps for a neighbouring contact.
+    Warm,
+}
+
 /// The result of one solve: everything the chain and the CLI report, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct FilmSolution {
+pub struct LineSolution {
     /// The contact solved.
     pub contact: LineContact,
     /// Whether the temperature field was solved (false: isothermal at T0).
@@ -316,16 +326,16 @@ impl LineSolver {
         &self.cfg
     }
 
-    /// Solve contact `c` from a Hertzian start; `thermal` false gives the isothermal film.
-    /// A start too far from the solution is recovered by continuation in speed
+    /// Solve contact `c` from a Hertzian start, its temperatures or (`Isothermal`) the film
+    /// at T0. A start too far from the solution is recovered by continuation in speed
     /// (`fallbacks.rs`; `tehl.continuation`).
     pub fn solve(
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-    ) -> Result<FilmSolution, TehlError> {
-        self.solve_robust(c, lub, thermal, false)
+        temperature: Temperature,
+    ) -> Result<LineSolution, LineError> {
+        self.solve_robust(c, lub, temperature, Start::Cold)
     }
 
     /// Solve contact `c` starting from the last converged solution (mapped onto the new
@@ -336,33 +346,35 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-    ) -> Result<FilmSolution, TehlError> {
-        self.solve_robust(c, lub, thermal, true)
+        temperature: Temperature,
+    ) -> Result<LineSolution, LineError> {
+        self.solve_robust(c, lub, temperature, Start::Warm)
     }
 
-    /// One solve from Hertz, or (`warm`) from the last converged solution when there is one.
+    /// One solve from Hertz, or (`Warm`) from the last converged solution when there is one.
     pub(super) fn solve_direct(
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-        warm: bool,
-    ) -> Result<FilmSolution, TehlError> {
-        if !(warm && self.warm.valid) {
+        temperature: Temperature,
+        start: Start,
+    ) -> Result<LineSolution, LineError> {
+        if !(start == Start::Warm && self.warm.valid) {
             self.prepare(c, lub, None)?;
             self.hertz_start(lub);
             self.unlimited_start(lub);
-            return self.run(lub, thermal, false);
+            return self.run(lub, temperature, Temperature::Isothermal);
         }
         // a thermal film at high speed depends on the inlet length by up to 2 %: a thermal
         // solve takes its own domain (the warm fields interpolated onto it), so the result does
         // not depend on the path that led to it
         let n = self.grid.n();
+        let thermal = temperature.is_thermal();
         let keep = (!thermal).then(|| (self.warm.x[0], self.warm.x[n - 1]));
         self.prepare(c, lub, keep)?;
-        self.warm_start(lub, thermal);
-        self.run(lub, thermal, thermal && self.warm.thermal)
+        self.warm_start(lub, temperature);
+        let newton_at = Temperature::from_thermal(thermal && self.warm.thermal);
+        self.run(lub, temperature, newton_at)
     }
 
     /// Solve `c` and its tangent oil-film stiffness −∂w′/∂h_c (N/m²) by central differences
@@ -372,13 +384,13 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-    ) -> Result<(FilmSolution, f64), TehlError> {
-        self.solve(c, lub, thermal)?;
-        self.tangent_from_here(c, lub, thermal)
+        temperature: Temperature,
+    ) -> Result<(LineSolution, f64), LineError> {
+        self.solve(c, lub, temperature)?;
+        self.tangent_from_here(c, lub, temperature)
     }
 
-    /// Solve `c` — from the last solution when `warm` (see [`LineSolver::solve_warm`]) —
+    /// Solve `c` — from the last solution when `Warm` (see [`LineSolver::solve_warm`]) —
     /// and return it with the oil-film stiffness per unit length (N/m²) that the settings'
     /// `oil_stiffness` asks for: the secant ∫p/h dx, or the tangent −∂w′/∂h_c (two more
     /// solves). The chain's call.
@@ -386,17 +398,13 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-        warm: bool,
-    ) -> Result<(FilmSolution, f64), TehlError> {
-        let f = if warm {
-            self.solve_warm(c, lub, thermal)?
-        } else {
-            self.solve(c, lub, thermal)?
-        };
+        temperature: Temperature,
+        start: Start,
+    ) -> Result<(LineSolution, f64), LineError> {
+        let f = self.solve_robust(c, lub, temperature, start)?;
         match self.cfg.oil_stiffness {
             OilStiffness::Secant => Ok((f, f.k_oil_secant_n_per_m2)),
-            OilStiffness::Tangent => self.tangent_from_here(c, lub, thermal),
+            OilStiffness::Tangent => self.tangent_from_here(c, lub, temperature),
         }
     }
 
@@ -405,13 +413,13 @@ impl LineSolver {
         &mut self,
         c: &LineContact,
         lub: &Lubricant,
-        thermal: bool,
-    ) -> Result<(FilmSolution, f64), TehlError> {
+        temperature: Temperature,
+    ) -> Result<(LineSolution, f64), LineError> {
         let d = self.cfg.tangent_load_step;
         let w = c.load_n_per_m;
-        let up = self.solve_warm(&c.with_load(w * (1.0 + d)), lub, thermal)?;
-        let down = self.solve_warm(&c.with_load(w * (1.0 - d)), lub, thermal)?;
-        let base = self.solve_warm(c, lub, thermal)?;
+        let up = self.solve_warm(&c.with_load(w * (1.0 + d)), lub, temperature)?;
+        let down = self.solve_warm(&c.with_load(w * (1.0 - d)), lub, temperature)?;
+        let base = self.solve_warm(c, lub, temperature)?;
         let k = -2.0 * d * w / (up.h_c_m - down.h_c_m);
         Ok((base, k))
     }
@@ -424,7 +432,7 @@ impl LineSolver {
         c: &LineContact,
         lub: &Lubricant,
         keep: Option<(f64, f64)>,
-    ) -> Result<(), TehlError> {
+    ) -> Result<(), LineError> {
         check_input(c)?;
         let hz = hertz(c.load_n_per_m, c.radius_m, lub.e_reduced_pa);
         let gr = groups(c, lub.eta0_pa_s, lub.alpha_star(), lub.e_reduced_pa);
@@ -445,7 +453,7 @@ impl LineSolver {
 
     /// The previous solution interpolated in X; H0 puts the central film at the previous one
     /// scaled by the ratio of the Moes estimates.
-    fn warm_start(&mut self, lub: &Lubricant, thermal: bool) {
+    fn warm_start(&mut self, lub: &Lubricant, temperature: Temperature) {
         let (n, nz) = (self.grid.n(), self.grid.nz());
         let (x, warm, temp) = (self.grid.x(), &self.warm, &mut self.heat.temp);
         let m = warm.x.len();
@@ -458,7 +466,7 @@ impl LineSolver {
                 (None, _) => (m - 2, 1.0),
             };
             for k in 0..nz {
-                temp[i * nz + k] = if thermal && warm.thermal {
+                temp[i * nz + k] = if temperature.is_thermal() && warm.thermal {
                     (1.0 - f) * warm.t[j * nz + k] + f * warm.t[(j + 1) * nz + k]
                 } else {
                     lub.t0_k
@@ -493,8 +501,9 @@ impl LineSolver {
             ..*lub
         };
         let mut it = 0;
-        let converged = self.evaluate(&free, false).is_some_and(|mut merit| {
-            self.newton_loop(&free, false, &mut it, &mut merit, UNLIMITED_START_TOLERANCE)
+        let t0 = Temperature::Isothermal;
+        let converged = self.evaluate(&free, t0).is_some_and(|mut merit| {
+            self.newton_loop(&free, t0, &mut it, &mut merit, UNLIMITED_START_TOLERANCE)
                 .is_ok()
         });
         if !converged {
@@ -503,44 +512,44 @@ impl LineSolver {
     }
 
     /// The Newton iteration to convergence — at T0, or at the field's temperatures when
-    /// `at_field` (a thermal warm start: not first the isothermal film, whose pressures at
-    /// high speed are far from the thermal ones and would throw the warm temperatures away at
-    /// the first update) — then, when `thermal`, the outer temperature iteration of
-    /// `film/coupling.rs` (`coupling.rs`).
+    /// `newton_at` is `Thermal` (a thermal warm start: not first the isothermal film, whose
+    /// pressures at high speed are far from the thermal ones and would throw the warm
+    /// temperatures away at the first update) — then, when `temperature` is `Thermal`, the
+    /// outer temperature iteration of `film/coupling.rs` (`coupling.rs`).
     fn run(
         &mut self,
         lub: &Lubricant,
-        thermal: bool,
-        at_field: bool,
-    ) -> Result<FilmSolution, TehlError> {
+        temperature: Temperature,
+        newton_at: Temperature,
+    ) -> Result<LineSolution, LineError> {
         let mut it = 0;
-        let mut merit = self.evaluate(lub, at_field).ok_or_else(|| {
+        let mut merit = self.evaluate(lub, newton_at).ok_or_else(|| {
             self.breakdown(0, "initial film not positive or its residual not finite")
         })?;
-        let step = self.newton_loop(lub, at_field, &mut it, &mut merit, self.cfg.tolerance_p)?;
-        if !thermal {
-            return Ok(self.finish(lub, false, it, 0, step, 0.0));
+        let step = self.newton_loop(lub, newton_at, &mut it, &mut merit, self.cfg.tolerance_p)?;
+        if !temperature.is_thermal() {
+            return Ok(self.finish(lub, Temperature::Isothermal, it, 0, step, 0.0));
         }
         self.thermal_iteration(lub, it, step)
     }
 
-    /// Film, fluxes and residuals of the current pressures at the temperatures (`thermal`)
-    /// or T0; the merit, None when the film is not positive everywhere.
-    pub(super) fn evaluate(&mut self, lub: &Lubricant, thermal: bool) -> Option<f64> {
-        let f = frame(&self.grid, lub, &mut self.heat, thermal);
+    /// Film, fluxes and residuals of the current pressures at the field's temperatures
+    /// (`Thermal`) or T0; the merit, None when the film is not positive everywhere.
+    pub(super) fn evaluate(&mut self, lub: &Lubricant, at: Temperature) -> Option<f64> {
+        let f = frame(&self.grid, lub, &mut self.heat, at);
         self.reynolds.evaluate(&f, &mut self.col)
     }
 
-    /// Newton iterations until the step is below `tol`, counting in `it` against
-    /// `max_iterations`; returns the last step.
+    /// Newton iterations at the field's temperatures (`Thermal`) or T0 until the step is
+    /// below `tol`, counting in `it` against `max_iterations`; returns the last step.
     pub(super) fn newton_loop(
         &mut self,
         lub: &Lubricant,
-        thermal: bool,
+        at: Temperature,
         it: &mut usize,
         merit: &mut f64,
         tol: f64,
-    ) -> Result<f64, TehlError> {
+    ) -> Result<f64, LineError> {
         loop {
             if *it >= self.cfg.max_iterations {
                 return Err(self.not_converged(*it));
@@ -548,7 +557,7 @@ impl LineSolver {
             *it += 1;
             let direction = self.reynolds.newton_direction(&self.grid);
             let step = direction.map_err(|what| self.breakdown(*it, what))?;
-            let f = frame(&self.grid, lub, &mut self.heat, thermal);
+            let f = frame(&self.grid, lub, &mut self.heat, at);
             let searched = self.reynolds.line_search(&f, &mut self.col, *merit);
             *merit = searched.map_err(|what| self.breakdown(*it, what))?;
             if step < tol {
@@ -557,9 +566,9 @@ impl LineSolver {
         }
     }
 
-    pub(super) fn not_converged(&self, iterations: usize) -> TehlError {
+    pub(super) fn not_converged(&self, iterations: usize) -> LineError {
         let c = self.grid.contact();
-        TehlError::NotConverged {
+        LineError::NotConverged {
             iterations,
             residual_p: self.reynolds.residual_p(),
             residual_load: self.reynolds.load_residual(),
@@ -571,9 +580,9 @@ impl LineSolver {
         }
     }
 
-    pub(super) fn breakdown(&self, iteration: usize, what: &'static str) -> TehlError {
+    pub(super) fn breakdown(&self, iteration: usize, what: &'static str) -> LineError {
         let c = self.grid.contact();
-        TehlError::Breakdown {
+        LineError::Breakdown {
             iteration,
             what,
             w_n_per_m: c.load_n_per_m,
@@ -582,11 +591,11 @@ impl LineSolver {
     }
 
     /// Velocity, density, mid-film stress, p, h, ∂p/∂x and Poiseuille flux at every node
-    /// from the current pressures and temperatures (`thermal`) or T0. The node's Poiseuille
+    /// from the current pressures and the field's temperatures (`Thermal`) or T0. The node's Poiseuille
     /// flux is the mean of its two face fluxes and ∂p/∂x is solved from it: a central
     /// difference across the outlet pressure spike would imply a Poiseuille flux several
     /// times the real one.
-    pub(super) fn node_fields(&mut self, lub: &Lubricant, thermal: bool) {
+    pub(super) fn node_fields(&mut self, lub: &Lubricant, at: Temperature) {
         let (sc, nz, n) = (self.grid.sc(), self.grid.nz(), self.grid.n());
         let contact = sc.sweep_contact();
         let gfac = sc.p_h / (sc.a * sc.dx);
@@ -604,7 +613,9 @@ impl LineSolver {
                 g0_pa_per_m: gfac * (p[r] - p[l]) / (r - l) as f64,
                 qp_kg_per_m_s: 0.5 * sc.qs * (qp[fl] + qp[fr]),
             };
-            let temps = thermal.then(|| &self.heat.temp[i * nz..(i + 1) * nz]);
+            let temps = at
+                .is_thermal()
+                .then(|| &self.heat.temp[i * nz..(i + 1) * nz]);
             self.heat
                 .nodes
                 .set_node(i, &mut self.col, lub, &contact, state, temps);
@@ -615,7 +626,7 @@ impl LineSolver {
     /// G(T): the node fields at the current pressures and temperatures, then one sweep of
     /// the energy equation into the temperatures.
     pub(super) fn sweep_energy(&mut self, lub: &Lubricant) {
-        self.node_fields(lub, true);
+        self.node_fields(lub, Temperature::Thermal);
         let h = &mut self.heat;
         let inp = sweep_input(&h.nodes, h.first, &self.grid, &self.cfg);
         h.thermal.sweep(lub, &inp, &mut h.temp);
@@ -625,13 +636,14 @@ impl LineSolver {
     pub(super) fn finish(
         &mut self,
         lub: &Lubricant,
-        thermal: bool,
+        temperature: Temperature,
         iterations: usize,
         updates: usize,
         step: f64,
         dt: f64,
-    ) -> FilmSolution {
-        self.node_fields(lub, thermal);
+    ) -> LineSolution {
+        self.node_fields(lub, temperature);
+        let thermal = temperature.is_thermal();
         let (sc, n, nz) = (self.grid.sc(), self.grid.n(), self.grid.nz());
         let heat = if thermal {
             let h = &self.heat;
@@ -665,7 +677,7 @@ impl LineSolver {
         // both are parabolic refinements between nodes; the maximum is at least the centre
         let p_center = interpolate(x, p, 0.0);
         let p_max = parabolic_max(x, p).0.max(p_center);
-        let solution = FilmSolution {
+        let solution = LineSolution {
             contact,
             thermal,
             rheology: lub.rheology,
@@ -793,9 +805,9 @@ impl LineSolver {
 }
 
 /// Reject contacts the solver cannot treat.
-fn check_input(c: &LineContact) -> Result<(), TehlError> {
+fn check_input(c: &LineContact) -> Result<(), LineError> {
     let bad = |field, value, reason| {
-        Err(TehlError::InvalidInput {
+        Err(LineError::InvalidInput {
             field,
             value,
             reason,
@@ -820,9 +832,10 @@ fn check_input(c: &LineContact) -> Result<(), TehlError> {
     Ok(())
 }
 
-/// The Reynolds system's frame: `grid`, `lub` and the temperatures of `heat` when `thermal`
-/// (else T0).
-fn frame<'a>(grid: &'a Grid, lub: &'a Lubricant, heat: &'a mut Heat, thermal: bool) -> Frame<'a> {
+/// The Reynolds system's frame: `grid`, `lub` and the temperatures of `heat` (`Thermal`, else
+/// T0).
+fn frame<'a>(grid: &'a Grid, lub: &'a Lubricant, heat: &'a mut Heat, at: Temperature) -> Frame<'a> {
+    let thermal = at.is_thermal();
     if thermal {
         heat.factors.refresh(lub, &heat.temp);
     }

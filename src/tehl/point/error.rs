@@ -41,7 +41,7 @@ pub enum PointError {
         ry_m: f64,
     },
     /// The temperature iteration did not settle (`film/coupling.rs`, the line solver's
-    /// `TehlError::ThermalDiverged`): a numerical failure, with its history. `reason`:
+    /// `LineError::ThermalDiverged`): a numerical failure, with its history. `reason`:
     /// "stalled", "too many updates" (`tehl.point.max_thermal_updates`), "film over the
     /// temperature limit", "a station without a root" (the field stopped changing with a
     /// station of the energy equation left at a residual above `tehl.tolerance_t_k`: try

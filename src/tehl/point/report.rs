@@ -6,7 +6,7 @@
 use super::multigrid::CycleRecord;
 use super::solver::PointSolution;
 use crate::tehl::film::closed_form::point_groups;
-use crate::tehl::film::{Lubricant, ReportSummary};
+use crate::tehl::film::{rheology_name, FilmResult, Lubricant, ReportSummary};
 use crate::tehl::reference::{hamrock_dowson, nijenbanning};
 use serde::Serialize;
 use std::fmt;
@@ -134,20 +134,7 @@ impl PointReport {
         let [x, y] = f.h_min_at_m;
         let dom = f.domain_semi_axes;
         PointReport {
-            summary: ReportSummary {
-                p_max_gpa: f.p_max_pa * 1e-9,
-                p_hertz_gpa: f.p_hertz_pa * 1e-9,
-                a_hertz_um: f.a_x_m * 1e6,
-                h_c_um: f.h_c_m * 1e6,
-                h_min_um: f.h_min_m * 1e6,
-                dt_flash_k: f.dt_flash_k,
-                dt_film_k: f.dt_film_k,
-                traction: f.traction,
-                k_oil_secant_n_per_m2: f.k_oil_centre_n_per_m2,
-                converged: f.converged,
-                iterations: f.cycles,
-                wall_ms,
-            },
+            summary: f.summary(wall_ms),
             h_min_location: FilmMinimum {
                 x_um: x * 1e6,
                 y_um: y * 1e6,
@@ -170,7 +157,7 @@ impl PointReport {
                 y_over_a_x: [-dom[2], dom[2]],
             },
             thermal: f.thermal,
-            rheology: format!("{:?}", f.rheology).to_lowercase(),
+            rheology: rheology_name(f.rheology),
             load_n: c.load_n,
             rx_mm: c.rx_m * 1e3,
             ry_mm: c.ry_m * 1e3,
@@ -196,6 +183,42 @@ impl PointReport {
             nijenbanning_h_c_um: nij.value * 1e6,
             history: history.to_vec(),
         }
+    }
+}
+
+impl FilmResult for PointSolution {
+    fn p_max_pa(&self) -> f64 {
+        self.p_max_pa
+    }
+    fn p_hertz_pa(&self) -> f64 {
+        self.p_hertz_pa
+    }
+    fn a_rolling_m(&self) -> f64 {
+        self.a_x_m
+    }
+    fn h_c_m(&self) -> f64 {
+        self.h_c_m
+    }
+    fn h_min_m(&self) -> f64 {
+        self.h_min_m
+    }
+    fn dt_flash_k(&self) -> f64 {
+        self.dt_flash_k
+    }
+    fn dt_film_k(&self) -> f64 {
+        self.dt_film_k
+    }
+    fn traction(&self) -> f64 {
+        self.traction
+    }
+    fn k_oil_per_length_n_per_m2(&self) -> f64 {
+        self.k_oil_centre_n_per_m2
+    }
+    fn converged(&self) -> bool {
+        self.converged
+    }
+    fn iterations(&self) -> usize {
+        self.cycles
     }
 }
 

@@ -42,7 +42,7 @@ use crate::tehl::film::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use crate::tehl::film::flow::{NodeState, SweepContact, SweepFields, SweepInput};
 use crate::tehl::film::rheology::{Column, Law};
 use crate::tehl::film::thermal::Thermal;
-use crate::tehl::film::{HeatBudget, Lubricant, PointContact};
+use crate::tehl::film::{HeatBudget, Lubricant, PointContact, Temperature};
 use serde::Serialize;
 
 /// Largest relative load defect the finest grid's load step removes
@@ -233,19 +233,19 @@ impl PointSolver {
         &self.mg.history
     }
 
-    /// Solve contact `c`; `thermal` false gives the isothermal film at T0.
+    /// Solve contact `c`, its temperatures or (`Isothermal`) the film at T0.
     pub fn solve(
         &mut self,
         c: &PointContact,
         lub: &Lubricant,
-        thermal: bool,
+        temperature: Temperature,
     ) -> Result<PointSolution, PointError> {
         self.prepare(c, lub)?;
         self.hertz_start(lub);
         self.mg.full_multigrid(lub, &self.ph);
         self.cycles = 0;
         self.converge(lub, self.cfg.point.max_cycles, 0.0)?;
-        if !thermal {
+        if !temperature.is_thermal() {
             return Ok(self.finish(lub, 0, 0.0));
         }
         self.ph.thermal = true;
