@@ -82,14 +82,6 @@ pub fn gupta_factor(p_h: f64, e: f64, l_t: f64, slide_roll: f64) -> f64 {
         / (1.0 + 0.213 * (1.0 + 2.23 * slide_roll.abs().powf(0.83)) * l_t.powf(0.64))
 }
 
-/// Wilson & Sheu (1983) thermal reduction factor with inlet shear heating from sliding:
-/// φ_T = 1/(1 + 0.241 (1 + 14.8 S^0.83) L_T^0.64), S the slide-to-roll ratio |u_s|/u_e.
-/// The constants are the ones secondary sources quote (the original was not available to
-/// check); in pure rolling the factor is within 3 % of Murch & Wilson's for L_T ≤ 10.
-pub fn wilson_sheu_factor(l_t: f64, slide_roll: f64) -> f64 {
-    1.0 / (1.0 + 0.241 * (1.0 + 14.8 * slide_roll.abs().powf(0.83)) * l_t.powf(0.64))
-}
-
 /// Murch & Wilson (1975) thermal reduction factor, pure rolling: φ_T = 3.94/(3.94 + L_T^0.62).
 pub fn murch_wilson_factor(l_t: f64) -> f64 {
     3.94 / (3.94 + l_t.powf(0.62))

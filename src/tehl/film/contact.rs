@@ -19,16 +19,6 @@ pub struct LineContact {
 }
 
 impl LineContact {
-    /// A contact from the two surface speeds.
-    pub fn from_surface_speeds(load_n_per_m: f64, radius_m: f64, u1: f64, u2: f64) -> Self {
-        LineContact {
-            load_n_per_m,
-            radius_m,
-            u_e: 0.5 * (u1 + u2),
-            u_s: u1 - u2,
-        }
-    }
-
     /// Speed of surface 1, m/s.
     pub fn u1(&self) -> f64 {
         self.u_e + 0.5 * self.u_s
@@ -82,11 +72,6 @@ impl PointContact {
     /// Slide-to-roll ratio u_s/u_e.
     pub fn slide_roll(&self) -> f64 {
         self.u_s / self.u_e
-    }
-
-    /// R_y/R_x.
-    pub fn radius_ratio(&self) -> f64 {
-        self.ry_m / self.rx_m
     }
 
     /// The line contact of its centre line: radius R_x, the same speeds, at load per unit

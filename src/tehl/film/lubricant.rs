@@ -109,12 +109,6 @@ impl Lubricant {
         }
     }
 
-    /// The same lubricant with another shear law.
-    pub fn with_rheology(mut self, rheology: Rheology) -> Self {
-        self.rheology = rheology;
-        self
-    }
-
     /// The limiting shear stress τ_L = τ_L0 + γ_L p at pressure `p` (Pa; p < 0 read as 0)
     /// and dτ_L/dp: (∞, 0) without one.
     #[inline]

@@ -200,16 +200,6 @@ impl Thermal {
         }
     }
 
-    /// Heat flux into solid 1 (z = 0) at every node, W/m².
-    pub fn flux_solid1(&self) -> &[f64] {
-        &self.q1
-    }
-
-    /// Heat flux into solid 2 (z = h) at every node, W/m².
-    pub fn flux_solid2(&self) -> &[f64] {
-        &self.q2
-    }
-
     /// The largest residual a station of the last sweep was left at, K: its Newton
     /// residual scaled by the diagonal, √Σ(r_k/J_kk)². A station whose own iteration found no
     /// root (near a fold of its shear heating no step lowers the residual, and the station
