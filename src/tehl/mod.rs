@@ -1,4 +1,4 @@
-//! Thermal elastohydrodynamic lubrication (MODEL.md §4–6, §7's oil-film stiffness): one
+//! Thermal elastohydrodynamic lubrication (model §4–6, §7's oil-film stiffness): one
 //! contact of a gear mesh solved for its film pressure, thickness and temperatures, and what
 //! the chain needs from it — central and minimum film thickness, flash temperature, traction
 //! coefficient and oil-film stiffness. Two contact models share one film physics:
@@ -13,7 +13,7 @@
 //!   energy equation the line model's run row by row;
 //! - `reference.rs`: the test oracles of both.
 //!
-//! | file | what | MODEL.md |
+//! | file | what | docs/model.md |
 //! |---|---|---|
 //! | `film/lubricant.rs` | Roelands–Houpert viscosity, Dowson–Higginson density, derivatives | §4 |
 //! | `film/rheology.rs` | Newtonian / Ree–Eyring flow across the film: τ1, u(z), flux, Yang–Wen integrals | §5 |
@@ -47,7 +47,7 @@
 //! | `point/report.rs` | [`PointReport`]: `gearsweep tehl point --json` | §6 |
 //! | `reference.rs` | the test oracles: Martin, Pan–Hamrock, Moes, Hamrock–Dowson, Nijenbanning, Blok, thermal reduction factors; validation cases | §5, §6 |
 //!
-//! The line method in one paragraph: non-dimensional as MODEL.md says (X = x/a, P = p/p_H,
+//! The line method in one paragraph: non-dimensional as docs/model.md says (X = x/a, P = p/p_H,
 //! H = hR/a²), a uniform grid over [X_in, X_out], pressures and the rigid gap H0 as unknowns
 //! of a Newton–Raphson iteration on the discrete Reynolds equations plus the load balance
 //! (a dense Jacobian: the deformation couples every node), cavitation p ≥ 0 as a

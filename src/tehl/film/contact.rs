@@ -1,4 +1,4 @@
-//! The operating point of one contact as the solvers take it (MODEL.md §3, §5, §6): load
+//! The operating point of one contact as the solvers take it (model §3, §5, §6): load
 //! (per unit length), radii and the two surface speeds, and whether its temperatures are
 //! solved ([`Temperature`]). Input only: no solver state.
 
@@ -41,7 +41,7 @@ impl LineContact {
     }
 }
 
-/// One point (elliptical) contact (MODEL.md §6): normal load, the two principal radii of the
+/// One point (elliptical) contact (model §6): normal load, the two principal radii of the
 /// gap h = x²/2R_x + y²/2R_y (x the rolling direction) and the surface speeds along x.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PointContact {
@@ -92,7 +92,7 @@ pub enum Temperature {
     /// The whole film at the ambient temperature T0.
     Isothermal,
     /// The temperatures across the film and of the surfaces solved with the pressures (the
-    /// energy equation of `thermal.rs`, MODEL.md §5).
+    /// energy equation of `thermal.rs`, model §5).
     Thermal,
 }
 

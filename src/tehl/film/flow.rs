@@ -1,4 +1,4 @@
-//! The flow at the stations of one energy sweep (MODEL.md §5; the sweep in `thermal.rs`):
+//! The flow at the stations of one energy sweep (model §5; the sweep in `thermal.rs`):
 //! [`SweepInput`], what a sweep and each of its stations read — film, pressure, the
 //! Poiseuille flux held in the station solves, the velocity and density of the layers, the
 //! filled fraction of a cavitated gap, the surfaces — and [`SweepFields`], the buffers it

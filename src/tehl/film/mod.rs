@@ -1,4 +1,4 @@
-//! The film physics both contact models share (MODEL.md §4–6): the lubricant's laws, the
+//! The film physics both contact models share (model §4–6): the lubricant's laws, the
 //! flow across the film, the energy equation — its sweep along x and its implicit stations,
 //! which the line solver runs over its grid and the point solver row by row — the outer
 //! temperature iteration that couples it to the pressures, the closed forms the solvers start

@@ -1,4 +1,4 @@
-//! The steps of one station's Newton iteration (MODEL.md §5; the system in
+//! The steps of one station's Newton iteration (model §5; the system in
 //! `station_system.rs`): [`StepSolver`] — the Newton step −J⁻¹ r of the compact Jacobian
 //! J = T + u1 v1ᵀ + u2 v2ᵀ (tridiagonal plus rank two) by the Woodbury formula with iterative
 //! refinement, O(nz) instead of a dense LU's O(nz³), the dense LU when that fails, and the

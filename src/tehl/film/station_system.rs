@@ -1,4 +1,4 @@
-//! The system of one station of the film energy equation (MODEL.md §5; the scheme in
+//! The system of one station of the film energy equation (model §5; the scheme in
 //! `thermal.rs`, the unknowns, rows and Jacobian in `station.rs`): [`StationSystem`] —
 //! what is frozen for the station (its neighbours' temperatures, the layer fluxes, the
 //! interface fluxes from continuity, the wall coefficients: [`StationSystem::freeze`]), the

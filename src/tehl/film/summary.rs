@@ -1,5 +1,5 @@
 //! The keys every film report starts with ([`ReportSummary`]): the stable interface
-//! `gearsweep tehl line --json` and `gearsweep tehl point --json` share (MODEL.md §5, §6),
+//! `gearsweep tehl line --json` and `gearsweep tehl point --json` share (model §5, §6),
 //! declared once, built from the one trait both solutions implement ([`FilmResult`]) and
 //! flattened into the line report (`line/report.rs`) and the point report
 //! (`point/report.rs`).

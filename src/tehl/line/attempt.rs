@@ -1,4 +1,4 @@
-//! Where the fallbacks of a line solve stand (MODEL.md §5; the fallbacks in `fallbacks.rs`):
+//! Where the fallbacks of a line solve stand (model §5; the fallbacks in `fallbacks.rs`):
 //! [`Attempt`] — which film holds the last solution, the temperature updates the attempt
 //! under way may take, and how far the last thermal iteration got. Changed only through its
 //! methods: by the fallbacks, and by the temperature iteration (`coupling.rs`), which counts

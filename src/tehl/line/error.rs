@@ -1,4 +1,4 @@
-//! Why a line-contact solve failed ([`LineError`], MODEL.md §5): the operating point and the
+//! Why a line-contact solve failed ([`LineError`], model §5): the operating point and the
 //! last residuals of every failure, never a panic.
 
 /// Why a line-contact solve failed. Never a panic: every failure is one of these, with the

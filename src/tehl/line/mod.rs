@@ -1,4 +1,4 @@
-//! Line contacts (MODEL.md §5, §7's oil-film stiffness): [`LineSolver`] — the Newton
+//! Line contacts (model §5, §7's oil-film stiffness): [`LineSolver`] — the Newton
 //! iteration on the pressures of a uniform grid (`grid.rs`, `reynolds.rs`, `deformation.rs`,
 //! `solver.rs`), its side of the shared temperature iteration (`coupling.rs`), its fallbacks
 //! (`fallbacks.rs`, `attempt.rs`, `ladder.rs`) — its error, its report and the (u_e, SR) map.

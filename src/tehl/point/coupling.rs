@@ -1,4 +1,4 @@
-//! The point solver's side of the outer temperature iteration (MODEL.md §6): [`PointSolver`]
+//! The point solver's side of the outer temperature iteration (model §6): [`PointSolver`]
 //! as a [`CoupledFilm`] of `film/coupling.rs` — G(T) one energy sweep on every row y ≥ 0, the
 //! pressures re-converged by V-cycles after each update, the best field's pressures kept for a
 //! restart.

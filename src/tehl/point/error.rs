@@ -1,4 +1,4 @@
-//! Why a point-contact solve failed ([`PointError`], MODEL.md §6): the contact and the last
+//! Why a point-contact solve failed ([`PointError`], model §6): the contact and the last
 //! residuals of every failure, never a panic.
 
 use crate::tehl::film::ThermalProgress;

@@ -1,4 +1,4 @@
-//! Point (elliptical) contacts (MODEL.md §6): [`PointSolver`] — FAS/FMG multigrid on the 2-D
+//! Point (elliptical) contacts (model §6): [`PointSolver`] — FAS/FMG multigrid on the 2-D
 //! Reynolds equation (`multigrid.rs`) with DC-FFT deformation (`dcfft.rs`), `solver.rs` —
 //! its side of the shared temperature iteration (`coupling.rs`: the film's energy equation
 //! row by row), its error and its report.
