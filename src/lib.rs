@@ -3,8 +3,9 @@
 //!
 //! The modules follow the data flow of docs/model.md in layers, each importing only its own layer
 //! and those below it (`tests/cli/architecture.rs` checks the order):
-//! `fourier`, `quadrature`, `durable` (small numerics that import nothing of the crate: fits,
-//! quadrature and interpolation, atomic files) → `config` (sweep files) → `gear` (geometry,
+//! `fourier`, `quadrature`, `spacing`, `durable` (small numerics that import nothing of the
+//! crate: fits, quadrature and interpolation, evenly or geometrically spaced points, atomic
+//! files) → `config` (sweep files) → `gear` (geometry,
 //! contact lines, kinematics, tooth stiffness; §1–3, §7) → `tehl` (thermal EHL of line and
 //! point contacts and the lubricant laws; §4–6) → `mesh` (the TEHL chain over a mesh period
 //! and the coefficients handed to the dynamics; §7–9, §13) → `dynamics` (the 5-DOF model,
@@ -30,5 +31,6 @@ pub mod mesh;
 pub mod plot;
 pub mod quadrature;
 pub mod report;
+pub mod spacing;
 pub mod sweep;
 pub mod tehl;

@@ -104,7 +104,7 @@ fn over_omega(args: &ChainArgs, range: &str) -> anyhow::Result<()> {
     let hi: f64 = parts[1].trim().parse().map_err(|_| bad())?;
     let n: usize = parts[2].trim().parse().map_err(|_| bad())?;
     anyhow::ensure!(lo > 0.0 && hi >= lo && (1..=200).contains(&n), bad());
-    let omegas = crate::tehl::map::spaced(lo, hi, n, false);
+    let omegas = crate::spacing::spaced(lo, hi, n, false);
     let variants = match args.variant {
         Some(v) => vec![Variant::from(v)],
         None => vec![Variant::NoFlash, Variant::Isothermal, Variant::Thermal],

@@ -7,7 +7,8 @@
 
 use super::print_json;
 use crate::config::{self, Rheology, SweepFile};
-use crate::tehl::map::{run_map, spaced, MapSpec, TehlMap};
+use crate::spacing::spaced;
+use crate::tehl::map::{run_map, MapSpec, TehlMap};
 use crate::tehl::{
     LineContact, LineReport, LineSolver, Lubricant, PointContact, PointReport, PointSolver,
     Temperature,

@@ -313,7 +313,7 @@ fn the_checker_finds_a_planted_circle() {
 /// and is called by the sweep per unit; `io` writes what `continuation` and `basins` found;
 /// `bench` measures everything below it and `cli` only parses and calls.
 const LAYERS: &[&[&str]] = &[
-    &["fourier", "quadrature", "durable"],
+    &["fourier", "quadrature", "spacing", "durable"],
     &["config"],
     &["gear"],
     &["tehl"],

@@ -29,23 +29,6 @@ pub struct MapSpec {
     pub temperature: Temperature,
 }
 
-/// `n` values from `lo` to `hi`: geometric if `geometric` (both positive), else evenly spaced.
-pub fn spaced(lo: f64, hi: f64, n: usize, geometric: bool) -> Vec<f64> {
-    if n <= 1 {
-        return vec![lo];
-    }
-    (0..n)
-        .map(|i| {
-            let t = i as f64 / (n - 1) as f64;
-            if geometric {
-                lo * (hi / lo).powf(t)
-            } else {
-                lo + t * (hi - lo)
-            }
-        })
-        .collect()
-}
-
 /// One contact of the map.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapPoint {
