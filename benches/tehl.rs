@@ -31,11 +31,7 @@ fn line_solve(cr: &mut Criterion) {
     let mut group = cr.benchmark_group("tehl_line_193x11");
     group.sample_size(20);
     for temperature in [Temperature::Isothermal, Temperature::Thermal] {
-        let tag = if temperature.is_thermal() {
-            "thermal"
-        } else {
-            "isothermal"
-        };
+        let tag = temperature.name();
         group.bench_function(format!("{tag}_cold"), |b| {
             b.iter(|| black_box(s.solve(black_box(&c), &lub, temperature).unwrap()))
         });

@@ -252,7 +252,7 @@ fn print_map(m: &TehlMap) {
         m.load_n_per_mm,
         m.radius_mm,
         m.p_hertz_gpa,
-        if m.thermal { "thermal" } else { "isothermal" },
+        Temperature::from_thermal(m.thermal).name(),
         m.converged,
         m.points.len(),
         m.wall_ms * 1e-3

@@ -75,7 +75,7 @@ impl FilmPoint {
     "{} TEHL failed at pinion speed {speed_rpm:.1} r/min, s = {s_mm:.3} mm on the path of \
      contact (R = {radius_mm:.3} mm, u_e = {u_e:.3} m/s, u_s = {u_s:.3} m/s, SR = {slide_roll:.3}), \
      w' = {w_n_per_mm:.1} N/mm: {tehl}",
-    if *thermal { "thermal" } else { "isothermal" }
+    Temperature::from_thermal(*thermal).name()
 )]
 pub struct TableError {
     /// Position on the path of contact, mm.

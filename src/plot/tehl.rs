@@ -3,7 +3,7 @@
 //! field T(x, z) across the film as a colour map with a colour bar (model §5).
 
 use super::{atomic_png, colour, draw_err, draw_legend, line_panel, Axes, PlotError, Series, FONT};
-use crate::tehl::{FilmProfiles, LineReport};
+use crate::tehl::{FilmProfiles, LineReport, Temperature};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -16,7 +16,7 @@ const H_VIEW: f64 = 4.0;
 /// Draw the four-panel figure into `path` (PNG).
 pub fn draw(pr: &FilmProfiles, rep: &LineReport, path: &Path) -> Result<(), PlotError> {
     atomic_png(path, (1800, 1200), |root| {
-        let mode = if rep.thermal { "thermal" } else { "isothermal" };
+        let mode = Temperature::from_thermal(rep.thermal).name();
         let title = format!(
             "Line contact: w' = {:.0} N/mm, R = {:.1} mm, u_e = {:.2} m/s, u_s = {:.2} m/s ({mode}, {})",
             rep.load_n_per_mm, rep.radius_mm, rep.u_e_m_per_s, rep.u_s_m_per_s, rep.rheology

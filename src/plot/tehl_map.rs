@@ -6,6 +6,7 @@
 use super::tehl::{colour_bar_labelled, heat_colour};
 use super::{atomic_png, draw_err, PlotError, FONT};
 use crate::tehl::map::{MapPoint, TehlMap};
+use crate::tehl::Temperature;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -42,7 +43,7 @@ const PANELS: [Panel; 4] = [
 /// Draw the four-panel map into `path` (PNG).
 pub fn draw(map: &TehlMap, path: &Path) -> Result<(), PlotError> {
     atomic_png(path, (1800, 1300), |root| {
-        let mode = if map.thermal { "thermal" } else { "isothermal" };
+        let mode = Temperature::from_thermal(map.thermal).name();
         let title = format!(
             "Line TEHL map: w' = {:.0} N/mm, R = {:.1} mm, p_H = {:.2} GPa ({mode}); {} of {} converged",
             map.load_n_per_mm,

@@ -5,7 +5,7 @@
 
 use super::tehl::{colour_bar_labelled, heat_colour};
 use super::{atomic_png, colour, draw_err, line_panel, Axes, PlotError, Series, FONT};
-use crate::tehl::{PointProfiles, PointReport};
+use crate::tehl::{PointProfiles, PointReport, Temperature};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -52,7 +52,7 @@ impl Field<'_> {
 /// Draw the six-panel figure into `path` (PNG).
 pub fn draw(pr: &PointProfiles, rep: &PointReport, path: &Path) -> Result<(), PlotError> {
     atomic_png(path, (2100, 1300), |root| {
-        let mode = if rep.thermal { "thermal" } else { "isothermal" };
+        let mode = Temperature::from_thermal(rep.thermal).name();
         let title = format!(
             "Point contact: F = {:.0} N, R_x = {:.1} mm, R_y = {:.1} mm, u_e = {:.2} m/s, u_s = {:.2} m/s ({mode}, {})",
             rep.load_n, rep.rx_mm, rep.ry_mm, rep.u_e_m_per_s, rep.u_s_m_per_s, rep.rheology

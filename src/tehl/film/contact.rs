@@ -110,4 +110,12 @@ impl Temperature {
     pub fn is_thermal(self) -> bool {
         self == Temperature::Thermal
     }
+
+    /// The name the reports, figures and errors print: `"thermal"`, `"isothermal"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Temperature::Isothermal => "isothermal",
+            Temperature::Thermal => "thermal",
+        }
+    }
 }

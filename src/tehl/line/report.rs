@@ -5,7 +5,9 @@
 use super::solver::LineSolution;
 use crate::config::SolidsConfig;
 use crate::tehl::film::closed_form::groups;
-use crate::tehl::film::{rheology_name, FilmResult, LineContact, Lubricant, ReportSummary};
+use crate::tehl::film::{
+    rheology_name, FilmResult, LineContact, Lubricant, ReportSummary, Temperature,
+};
 use crate::tehl::reference::{blok_flash, pan_hamrock};
 use serde::Serialize;
 use std::fmt;
@@ -140,11 +142,7 @@ impl FilmResult for LineSolution {
 
 impl fmt::Display for LineReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let mode = if self.thermal {
-            "thermal"
-        } else {
-            "isothermal"
-        };
+        let mode = Temperature::from_thermal(self.thermal).name();
         writeln!(
             f,
             "line contact: w' = {:.1} N/mm, R = {:.2} mm, u_e = {:.4} m/s, u_s = {:.4} m/s ({mode}, {})",

@@ -6,7 +6,7 @@
 use super::multigrid::CycleRecord;
 use super::solver::PointSolution;
 use crate::tehl::film::closed_form::point_groups;
-use crate::tehl::film::{rheology_name, FilmResult, Lubricant, ReportSummary};
+use crate::tehl::film::{rheology_name, FilmResult, Lubricant, ReportSummary, Temperature};
 use crate::tehl::reference::{hamrock_dowson, nijenbanning};
 use serde::Serialize;
 use std::fmt;
@@ -224,11 +224,7 @@ impl FilmResult for PointSolution {
 
 impl fmt::Display for PointReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let mode = if self.thermal {
-            "thermal"
-        } else {
-            "isothermal"
-        };
+        let mode = Temperature::from_thermal(self.thermal).name();
         writeln!(
             f,
             "point contact: F = {:.1} N, R_x = {:.2} mm, R_y = {:.2} mm, u_e = {:.4} m/s, u_s = {:.4} m/s ({mode}, {})",
