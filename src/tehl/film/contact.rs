@@ -1,5 +1,6 @@
-//! The operating point of one contact as the solvers take it (model §3, §5): load per
-//! unit length, equivalent radius and the two surface speeds. Input only: no solver state.
+//! The operating point of one contact as the solvers take it (model §3, §5, §6): load
+//! (per unit length), radii and the two surface speeds, and whether its temperatures are
+//! solved ([`Temperature`]). Input only: no solver state.
 
 use serde::{Deserialize, Serialize};
 
@@ -18,16 +19,6 @@ pub struct LineContact {
 }
 
 impl LineContact {
-    /// A contact from the two surface speeds.
-    pub fn from_surface_speeds(load_n_per_m: f64, radius_m: f64, u1: f64, u2: f64) -> Self {
-        LineContact {
-            load_n_per_m,
-            radius_m,
-            u_e: 0.5 * (u1 + u2),
-            u_s: u1 - u2,
-        }
-    }
-
     /// Speed of surface 1, m/s.
     pub fn u1(&self) -> f64 {
         self.u_e + 0.5 * self.u_s
@@ -83,11 +74,6 @@ impl PointContact {
         self.u_s / self.u_e
     }
 
-    /// R_y/R_x.
-    pub fn radius_ratio(&self) -> f64 {
-        self.ry_m / self.rx_m
-    }
-
     /// The line contact of its centre line: radius R_x, the same speeds, at load per unit
     /// length `load_n_per_m`.
     pub fn centre_line(&self, load_n_per_m: f64) -> LineContact {
@@ -96,6 +82,40 @@ impl PointContact {
             radius_m: self.rx_m,
             u_e: self.u_e,
             u_s: self.u_s,
+        }
+    }
+}
+
+/// Whether a solve computes the film's temperatures or keeps it at T0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Temperature {
+    /// The whole film at the ambient temperature T0.
+    Isothermal,
+    /// The temperatures across the film and of the surfaces solved with the pressures (the
+    /// energy equation of `thermal.rs`, model §5).
+    Thermal,
+}
+
+impl Temperature {
+    /// `Thermal` when `thermal` (a sweep file's or a command line's flag), else `Isothermal`.
+    pub fn from_thermal(thermal: bool) -> Self {
+        if thermal {
+            Temperature::Thermal
+        } else {
+            Temperature::Isothermal
+        }
+    }
+
+    /// Whether the temperatures are solved.
+    pub fn is_thermal(self) -> bool {
+        self == Temperature::Thermal
+    }
+
+    /// The name the reports, figures and errors print: `"thermal"`, `"isothermal"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Temperature::Isothermal => "isothermal",
+            Temperature::Thermal => "thermal",
         }
     }
 }
