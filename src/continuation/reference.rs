@@ -11,9 +11,9 @@
 //!   each from the previous state after a long transient; the jumps must bracket the folds.
 
 use super::family::{scan_orbit, Family, Flow, FlowError, Measures};
-use crate::dynamics::dp5::{Dp5, Tolerances};
+use crate::dynamics::dp5::Tolerances;
 use crate::dynamics::floquet::fundamental_matrix;
-use crate::dynamics::integrator::Method;
+use crate::dynamics::integrator::{Integrator, Method};
 use crate::dynamics::System;
 use std::f64::consts::TAU;
 
@@ -125,7 +125,7 @@ impl Family for DuffingFamily {
             });
         }
         let x0 = [x[0], x[1]];
-        let mut dp = Dp5::new(&sys, 0.0, &x0, self.tol, 2);
+        let mut dp = Integrator::new(Method::Dp5, &sys, 0.0, &x0, self.tol, 2);
         let mut end = [0.0; 2];
         dp.advance_to(&sys, t1, &mut end, 2)
             .map_err(self.err(lambda))?;
@@ -275,7 +275,7 @@ pub fn duffing_sweep(d: Duffing, tol: Tolerances, omegas: &[f64], transient: u32
         .iter()
         .map(|&w| {
             let sys = DuffingAt { d, omega: w };
-            let mut dp = Dp5::new(&sys, 0.0, &x, tol, 2);
+            let mut dp = Integrator::new(Method::Dp5, &sys, 0.0, &x, tol, 2);
             let t = TAU / w;
             let mut out = [0.0; 2];
             if dp

@@ -1,33 +1,27 @@
-//! Adaptive Dormand–Prince 8(5,3) with Hairer's step-size control and 7th-order dense output
-//! (Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed., §II.5 and §II.10, code DOP853): the
-//! default integrator (`dynamics.integrator.method = "dop853"`; [`super::dp5::Dp5`] is the
-//! other) for the integration MODEL.md §9 asks for. Poincaré points come from the dense output
-//! at τ_k = τ0 + 2πk/Ω exactly as with DP5, and the kinks p̄ = ±1 are located as events by the
-//! same rule (a step ends [`super::events::EVENT_DEPTH`] past the crossing, never straddling it).
-//! With events on, all stages of a step, and its dense output's, are evaluated on the piece of
-//! the step's start ([`System::rhs_on`]): the stage states of an 8th-order step that ends just
-//! past a kink reach beyond it, and on the other side's formula they gave errors 100–1000
-//! times the tolerance (measured, docs/dynamics.md); on one piece the step is smooth.
+//! Dormand–Prince 8(5,3) as data for the one Runge–Kutta driver ([`super::integrator`]):
+//! Hairer's DOP853 (Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed., §II.5 and §II.10) —
+//! its tableau, the blend of its 5th- and 3rd-order embedded error estimates and its
+//! 7th-order continuous extension (its step-size control is in [`super::control`]) — the
+//! default integrator (`dynamics.integrator.method = "dop853"`; [`super::dp5`] is the
+//! other) of MODEL.md §9.
+//! Poincaré points, the kink events and the stages on their step's piece are the driver's,
+//! the same for both pairs. (On one piece an 8th-order step is smooth: the stage states of a
+//! step that ends just past a kink reach beyond it, and on the other side's formula they gave
+//! errors 100–1000 times the tolerance, measured, docs/dynamics.md.)
 //!
 //! A step is 12 stages, 11 new evaluations plus the end-point derivative of an accepted step
-//! (FSAL); the error estimate is DOP853's blend of its 5th- and 3rd-order embedded solutions.
-//! The dense output needs three more evaluations; they are made only for a step in which it
-//! is asked for (a section, a sample or an event), as DOP853 does with IOUT = 3.
+//! (FSAL; the error estimate does not read it, so a rejected trial does not evaluate it). The
+//! continuous extension needs three more evaluations; the driver makes them only for a step in
+//! which it is asked for (a section, a sample or an event), as DOP853 does with IOUT = 3.
 //!
 //! The coefficients are those of Hairer's `dop853.f` (Dormand & Prince 1980, Prince & Dormand
 //! 1981, dense output of HNW I §II.6), as published with the code; the driver's published
 //! counts on the Van der Pol equation pin this implementation ([`super::reference::vdpol`]).
-//! The state is a fixed-size array `[f64; N]`; a step allocates nothing. The error norm runs
-//! over the first `n_err` components only, as with DP5.
 
 // Index loops mirror the published algorithm term by term; the digits are the published ones.
 #![allow(clippy::needless_range_loop, clippy::excessive_precision)]
 
-use super::dp5::{IntegrationError, StepCounts, Tolerances};
-use super::events::{
-    crosses, enter_piece, look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS,
-};
-use super::system::{Forcing, Piece, System, ANY_PIECE};
+use super::tableau::{Norm, Row, Sum, Tableau};
 
 const C2: f64 = 0.526001519587677318785587544488e-1;
 const C3: f64 = 0.789002279381515978178381316732e-1;
@@ -184,438 +178,91 @@ const D714: f64 = 0.96324553959188282948394950600e2;
 const D715: f64 = -0.39177261675615439165231486172e2;
 const D716: f64 = -0.14972683625798562581422125276e3;
 
-// Hairer's step-size control of DOP853: no PI memory (β = 0), safety 0.9, the new step within
-// [h/3.003, 6h], and no growth right after a rejection. Measured on the seed gear model at
-// Ω = 1.2 (50 periods, Poincaré error against rtol 1e-13), a PI term (β = 0.04, 0.08) cuts
-// the rejections from about a quarter of the steps to a tenth but needs as many steps in all
-// for the same accuracy (1e-8: 18.2 with β = 0, 18.0 and 17.2 with 0.04 and 0.08), so
-// Hairer's controller is kept, with its published counts.
-const EXPO1: f64 = 1.0 / 8.0;
-const SAFE: f64 = 0.9;
-const FAC1: f64 = 0.333;
-const FAC2: f64 = 6.0;
+/// Slot of the end-point derivative: stages 1–12 are slots 0..12, the end derivative (the
+/// next step's stage 1) slot 12, the three stages of the continuous extension 13..16.
+const END: usize = 12;
 
-/// y = x + h Σ a_j k_j over `terms` (stage index, coefficient).
-#[inline(always)]
-fn combine<const N: usize, const T: usize>(
-    x: &[f64; N],
-    h: f64,
-    k: &[[f64; N]; 16],
-    terms: [(usize, f64); T],
-    y: &mut [f64; N],
-) {
-    for i in 0..N {
-        let mut s = 0.0;
-        for &(j, a) in &terms {
-            s += a * k[j][i];
-        }
-        y[i] = x[i] + h * s;
-    }
-}
+/// The rows of d: the coefficients of stages 1, 6..=12, the end derivative and stages 14..=16.
+const D4: [(usize, f64); 12] = [
+    (0, D41),
+    (5, D46),
+    (6, D47),
+    (7, D48),
+    (8, D49),
+    (9, D410),
+    (10, D411),
+    (11, D412),
+    (END, D413),
+    (13, D414),
+    (14, D415),
+    (15, D416),
+];
+const D5: [(usize, f64); 12] = [
+    (0, D51),
+    (5, D56),
+    (6, D57),
+    (7, D58),
+    (8, D59),
+    (9, D510),
+    (10, D511),
+    (11, D512),
+    (END, D513),
+    (13, D514),
+    (14, D515),
+    (15, D516),
+];
+const D6: [(usize, f64); 12] = [
+    (0, D61),
+    (5, D66),
+    (6, D67),
+    (7, D68),
+    (8, D69),
+    (9, D610),
+    (10, D611),
+    (11, D612),
+    (END, D613),
+    (13, D614),
+    (14, D615),
+    (15, D616),
+];
+const D7: [(usize, f64); 12] = [
+    (0, D71),
+    (5, D76),
+    (6, D77),
+    (7, D78),
+    (8, D79),
+    (9, D710),
+    (10, D711),
+    (11, D712),
+    (END, D713),
+    (13, D714),
+    (14, D715),
+    (15, D716),
+];
 
-// Stage slots in `k`: 0..12 are stages 1..12 of the step, 12 the derivative at the end point
-// (FSAL, the next step's stage 1), 13..16 the three extra stages of the dense output.
-const FNEW: usize = 12;
-
-/// The integrator: current point, the stages of the last accepted step, the dense-output
-/// coefficients when made, and step counts. The same interface as [`super::dp5::Dp5`],
-/// except that dense output may evaluate the right-hand side (so it takes the system).
-#[derive(Debug, Clone)]
-pub struct Dop853<const N: usize> {
-    tol: Tolerances,
-    n_err: usize,
-    n_norm: f64,
-    t: f64,
-    x: [f64; N],
-    /// f(t, x) at the current point.
-    f: [f64; N],
-    h: f64,
-    reject: bool,
-    t_old: f64,
-    h_last: f64,
-    x_old: [f64; N],
-    k: [[f64; N]; 16],
-    /// Dense-output coefficients of the last accepted step (valid when `dense_ready`).
-    cont: [[f64; N]; 8],
-    dense_ready: bool,
-    accepted: u64,
-    rejected: u64,
-    events: bool,
-    /// The forcing at the end of the last trial step (its last stage, the end derivative and
-    /// the switching function share it).
-    forcing_end: Forcing,
-    /// The switching function at the current point, when known (events only).
-    g_now: Option<f64>,
-    /// The piece of the current point, whose formula the next step evaluates (events only;
-    /// None: not known yet, and `f` possibly of another piece).
-    piece: Option<Piece>,
-    /// The piece the last accepted step was evaluated on (its dense output's extra stages).
-    last_piece: Piece,
-}
-
-impl<const N: usize> Dop853<N> {
-    /// Start at (t0, x0). `n_err` components (from the first) enter the error norm.
-    pub fn new<S: System<N>>(
-        sys: &S,
-        t0: f64,
-        x0: &[f64; N],
-        tol: Tolerances,
-        n_err: usize,
-    ) -> Self {
-        let mut f = [0.0; N];
-        sys.rhs(t0, x0, &mut f);
-        let mut me = Dop853 {
-            tol,
-            n_err: n_err.clamp(1, N),
-            n_norm: n_err.clamp(1, N) as f64,
-            t: t0,
-            x: *x0,
-            f,
-            h: 0.0,
-            reject: false,
-            t_old: t0,
-            h_last: 0.0,
-            x_old: *x0,
-            k: [[0.0; N]; 16],
-            cont: [[0.0; N]; 8],
-            dense_ready: false,
-            accepted: 0,
-            rejected: 0,
-            events: false,
-            forcing_end: [0.0; 4],
-            g_now: None,
-            piece: None,
-            last_piece: ANY_PIECE,
-        };
-        me.h = me.initial_step(sys);
-        me
-    }
-
-    /// Locate sign changes of [`System::switching`] as events (see
-    /// [`super::dp5::Dp5::set_events`]). Off by default.
-    pub fn set_events(&mut self, on: bool) {
-        self.events = on;
-        self.piece = None;
-    }
-
-    /// Divide the squared error sum by `count` instead of `n_err` (see
-    /// [`super::dp5::Dp5::set_norm_count`]).
-    pub fn set_norm_count(&mut self, count: usize) {
-        self.n_norm = count.clamp(1, self.n_err) as f64;
-    }
-
-    /// Set the size of the next trial step.
-    pub fn set_step(&mut self, h: f64) {
-        self.h = h;
-    }
-
-    /// Current time.
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-
-    /// Current state.
-    pub fn x(&self) -> &[f64; N] {
-        &self.x
-    }
-
-    /// Accepted steps so far.
-    pub fn accepted(&self) -> u64 {
-        self.accepted
-    }
-
-    /// Rejected steps so far.
-    pub fn rejected(&self) -> u64 {
-        self.rejected
-    }
-
-    /// Accepted and rejected steps so far.
-    pub fn counts(&self) -> StepCounts {
-        StepCounts {
-            accepted: self.accepted,
-            rejected: self.rejected,
-        }
-    }
-
-    /// Size of the next trial step, as the controller chose it.
-    pub fn next_step(&self) -> f64 {
-        self.h
-    }
-
-    /// Start and end time of the last accepted step (equal before the first step).
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_old, self.t)
-    }
-
-    /// Multiply components `range` of the current state by `factor` (see
-    /// [`super::dp5::Dp5::scale`]). Dense output over the last step is invalid afterwards.
-    pub fn scale(&mut self, range: std::ops::Range<usize>, factor: f64) {
-        for i in range {
-            self.x[i] *= factor;
-            self.f[i] *= factor;
-        }
-        self.dense_ready = false;
-        self.h_last = 0.0;
-        self.g_now = None;
-    }
-
-    /// Replace the current state by `x` (same time, same next step size), re-evaluating the
-    /// derivative. Dense output over the last step is invalid afterwards.
-    pub fn reset_state<S: System<N>>(&mut self, sys: &S, x: &[f64; N]) {
-        self.x = *x;
-        sys.rhs(self.t, &self.x, &mut self.f);
-        self.dense_ready = false;
-        self.h_last = 0.0;
-        self.g_now = None;
-        self.piece = None;
-    }
-
-    /// The piece of the current point (events only), found, with `f` re-evaluated on it, when
-    /// not known.
-    fn current_piece<S: System<N>>(&mut self, sys: &S) -> Piece {
-        *self
-            .piece
-            .get_or_insert_with(|| enter_piece(sys, self.t, &self.x, &mut self.f))
-    }
-
-    /// Hairer's starting step for order 8 (HNW I, §II.4).
-    fn initial_step<S: System<N>>(&self, sys: &S) -> f64 {
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..self.n_err {
-            let sk = self.tol.atol + self.tol.rtol * self.x[i].abs();
-            dnf += (self.f[i] / sk).powi(2);
-            dny += (self.x[i] / sk).powi(2);
-        }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
-        };
-        h = h.min(self.tol.h_max);
-        let mut x1 = [0.0; N];
-        for i in 0..N {
-            x1[i] = self.x[i] + h * self.f[i];
-        }
-        let mut f1 = [0.0; N];
-        sys.rhs(self.t + h, &x1, &mut f1);
-        let mut der2 = 0.0;
-        for i in 0..self.n_err {
-            let sk = self.tol.atol + self.tol.rtol * self.x[i].abs();
-            der2 += ((f1[i] - self.f[i]) / sk).powi(2);
-        }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / 8.0)
-        };
-        (100.0 * h).min(h1).min(self.tol.h_max).max(self.tol.h_min)
-    }
-
-    /// Take one accepted step (retrying rejected ones internally).
-    pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
-        let mut resume: Option<f64> = None;
-        let mut refinements = 0;
-        let (g_start, piece) = if self.events {
-            let g = self.g_now.unwrap_or_else(|| sys.switching(self.t, &self.x));
-            (g, self.current_piece(sys))
-        } else {
-            (0.0, ANY_PIECE)
-        };
-        loop {
-            if self.accepted + self.rejected >= self.tol.max_steps {
-                return Err(IntegrationError::StepBudget {
-                    steps: self.accepted + self.rejected,
-                });
-            }
-            if self.h < self.tol.h_min {
-                return Err(IntegrationError::StepSizeUnderflow { t: self.t });
-            }
-            let h = self.h;
-            let mut x_new = [0.0; N];
-            let err = self.attempt(sys, h, piece, &mut x_new);
-            let (mut g_end, mut end_piece) = (0.0, piece);
-            if self.events {
-                g_end = sys.switching_forced(self.t + h, &self.forcing_end, &x_new);
-                end_piece = sys.piece(self.t + h, &self.forcing_end, &x_new);
-                if traversed(piece, end_piece, g_start, g_end) {
-                    self.rejected += 1;
-                    self.h = 0.5 * h;
-                    continue;
-                }
-                let h_star = self.event_step(sys, h, piece, &x_new, g_start, g_end);
-                if let Some(h_star) = h_star.filter(|_| refinements < MAX_EVENT_REFINEMENTS) {
-                    // The trial is wasted: count it, and step to just past the crossing.
-                    self.rejected += 1;
-                    resume.get_or_insert(h);
-                    refinements += 1;
-                    self.h = h_star;
-                    continue;
-                }
-            }
-            let fac11 = if err.is_finite() {
-                err.powf(EXPO1)
-            } else {
-                f64::INFINITY
-            };
-            if err.is_finite() && err <= 1.0 {
-                let fac = (fac11 / SAFE).clamp(1.0 / FAC2, 1.0 / FAC1);
-                let mut h_new = (h / fac).min(self.tol.h_max);
-                if self.reject {
-                    h_new = h_new.min(h);
-                }
-                self.reject = false;
-                self.accept(sys, h, piece, end_piece, x_new)?;
-                self.h = h_new;
-                if let Some(h_old) = resume {
-                    self.h = self.h.max(h_old).min(self.tol.h_max);
-                }
-                if self.events {
-                    self.piece = Some(end_piece);
-                    self.g_now = Some(g_end);
-                    self.look_ahead(h, g_start, g_end);
-                }
-                return Ok(());
-            }
-            self.rejected += 1;
-            self.reject = true;
-            self.h = if err.is_finite() {
-                h / (1.0 / FAC1).min(fac11 / SAFE)
-            } else {
-                h * 0.1
-            };
-        }
-    }
-
-    /// Cap the next step when the switching function heads for zero (as DP5's look-ahead).
-    fn look_ahead(&mut self, h: f64, g_start: f64, g_end: f64) {
-        self.h = look_ahead(self.h, h, g_start, g_end, 4.0 * self.tol.h_min);
-    }
-
-    /// If the trial step of size h (stages in `self.k`, end `x_new`) crosses a sign change of
-    /// the switching function, the step size that ends [`super::events::EVENT_DEPTH`] past it, by Illinois
-    /// regula falsi on the trial's 7th-order interpolant (four more evaluations, on a crossing
-    /// step only). The rule is DP5's ([`super::dp5::Dp5`]'s `event_step`).
-    fn event_step<S: System<N>>(
-        &mut self,
-        sys: &S,
-        h: f64,
-        piece: Piece,
-        x_new: &[f64; N],
-        g0: f64,
-        g1: f64,
-    ) -> Option<f64> {
-        if !crosses(g0, g1) {
-            return None;
-        }
-        // The trial's own end derivative and dense coefficients (into scratch copies, so
-        // that the last accepted step's dense output stays as it was).
-        let mut k = self.k;
-        sys.rhs_on(self.t + h, &self.forcing_end, piece, x_new, &mut k[FNEW]);
-        let mut cont = [[0.0; N]; 8];
-        let step = (self.t, &self.x, x_new, h);
-        dense_coefficients(sys, step, piece, &mut k, &mut cont);
-        let mut y = [0.0; N];
-        let g = |s: f64| {
-            interpolate(&cont, s, &mut y, N);
-            sys.switching(self.t + s * h, &y)
-        };
-        past_crossing(g, g0, g1).map(|s| (s * h).max(4.0 * self.tol.h_min).min(h))
-    }
-
-    /// Take the trial of size h evaluated on `piece`, ending on `end_piece` (the piece of the
-    /// next step's end derivative; both [`ANY_PIECE`] without events).
-    fn accept<S: System<N>>(
-        &mut self,
-        sys: &S,
-        h: f64,
-        piece: Piece,
-        end_piece: Piece,
-        x_new: [f64; N],
-    ) -> Result<(), IntegrationError> {
-        if x_new.iter().any(|v| !v.is_finite()) {
-            return Err(IntegrationError::NonFinite { t: self.t });
-        }
-        self.accepted += 1;
-        self.t_old = self.t;
-        self.h_last = h;
-        self.x_old = self.x;
-        self.x = x_new;
-        self.t += h;
-        self.last_piece = piece;
-        // the step's own end derivative (its dense output), and the next step's first stage
-        // on the piece that step is on
-        sys.rhs_on(self.t, &self.forcing_end, piece, &self.x, &mut self.k[FNEW]);
-        self.f = self.k[FNEW];
-        if end_piece != piece {
-            sys.rhs_on(self.t, &self.forcing_end, end_piece, &self.x, &mut self.f);
-        }
-        self.dense_ready = false;
-        Ok(())
-    }
-
-    /// One trial step of size h from the current point: stages 1–12 into `self.k`, the
-    /// 8th-order solution into `x_new`; returns DOP853's scaled error norm (≤ 1 accepts).
-    /// The forcing of the eleven stage times is made first.
-    fn attempt<S: System<N>>(
-        &mut self,
-        sys: &S,
-        h: f64,
-        piece: Piece,
-        x_new: &mut [f64; N],
-    ) -> f64 {
-        let (t, x) = (self.t, self.x);
-        let fc = [
-            sys.forcing(t + C2 * h),
-            sys.forcing(t + C3 * h),
-            sys.forcing(t + C4 * h),
-            sys.forcing(t + C5 * h),
-            sys.forcing(t + C6 * h),
-            sys.forcing(t + C7 * h),
-            sys.forcing(t + C8 * h),
-            sys.forcing(t + C9 * h),
-            sys.forcing(t + C10 * h),
-            sys.forcing(t + C11 * h),
-            sys.forcing(t + h),
-        ];
-        self.forcing_end = fc[10];
-        let mut y = [0.0; N];
-        let k = &mut self.k;
-        k[0] = self.f;
-        combine(&x, h, k, [(0, A21)], &mut y);
-        sys.rhs_on(t + C2 * h, &fc[0], piece, &y, &mut k[1]);
-        combine(&x, h, k, [(0, A31), (1, A32)], &mut y);
-        sys.rhs_on(t + C3 * h, &fc[1], piece, &y, &mut k[2]);
-        combine(&x, h, k, [(0, A41), (2, A43)], &mut y);
-        sys.rhs_on(t + C4 * h, &fc[2], piece, &y, &mut k[3]);
-        combine(&x, h, k, [(0, A51), (2, A53), (3, A54)], &mut y);
-        sys.rhs_on(t + C5 * h, &fc[3], piece, &y, &mut k[4]);
-        combine(&x, h, k, [(0, A61), (3, A64), (4, A65)], &mut y);
-        sys.rhs_on(t + C6 * h, &fc[4], piece, &y, &mut k[5]);
-        combine(&x, h, k, [(0, A71), (3, A74), (4, A75), (5, A76)], &mut y);
-        sys.rhs_on(t + C7 * h, &fc[5], piece, &y, &mut k[6]);
-        combine(
-            &x,
-            h,
-            k,
-            [(0, A81), (3, A84), (4, A85), (5, A86), (6, A87)],
-            &mut y,
-        );
-        sys.rhs_on(t + C8 * h, &fc[6], piece, &y, &mut k[7]);
-        combine(
-            &x,
-            h,
-            k,
-            [(0, A91), (3, A94), (4, A95), (5, A96), (6, A97), (7, A98)],
-            &mut y,
-        );
-        sys.rhs_on(t + C9 * h, &fc[7], piece, &y, &mut k[8]);
-        combine(
-            &x,
-            h,
-            k,
-            [
+/// DOP853: twelve stages (summed from zero, as its code was written), the 8th-order solution,
+/// and the continuous extension's three stages and four rows of d beyond the shared four.
+pub const TABLEAU: Tableau = Tableau {
+    order: 8,
+    c: &[C2, C3, C4, C5, C6, C7, C8, C9, C10, C11, 1.0],
+    a: &[
+        Row::new(Sum::FromZero, &[(0, A21)]),
+        Row::new(Sum::FromZero, &[(0, A31), (1, A32)]),
+        Row::new(Sum::FromZero, &[(0, A41), (2, A43)]),
+        Row::new(Sum::FromZero, &[(0, A51), (2, A53), (3, A54)]),
+        Row::new(Sum::FromZero, &[(0, A61), (3, A64), (4, A65)]),
+        Row::new(Sum::FromZero, &[(0, A71), (3, A74), (4, A75), (5, A76)]),
+        Row::new(
+            Sum::FromZero,
+            &[(0, A81), (3, A84), (4, A85), (5, A86), (6, A87)],
+        ),
+        Row::new(
+            Sum::FromZero,
+            &[(0, A91), (3, A94), (4, A95), (5, A96), (6, A97), (7, A98)],
+        ),
+        Row::new(
+            Sum::FromZero,
+            &[
                 (0, A101),
                 (3, A104),
                 (4, A105),
@@ -624,14 +271,10 @@ impl<const N: usize> Dop853<N> {
                 (7, A108),
                 (8, A109),
             ],
-            &mut y,
-        );
-        sys.rhs_on(t + C10 * h, &fc[8], piece, &y, &mut k[9]);
-        combine(
-            &x,
-            h,
-            k,
-            [
+        ),
+        Row::new(
+            Sum::FromZero,
+            &[
                 (0, A111),
                 (3, A114),
                 (4, A115),
@@ -641,14 +284,10 @@ impl<const N: usize> Dop853<N> {
                 (8, A119),
                 (9, A1110),
             ],
-            &mut y,
-        );
-        sys.rhs_on(t + C11 * h, &fc[9], piece, &y, &mut k[10]);
-        combine(
-            &x,
-            h,
-            k,
-            [
+        ),
+        Row::new(
+            Sum::FromZero,
+            &[
                 (0, A121),
                 (3, A124),
                 (4, A125),
@@ -659,193 +298,110 @@ impl<const N: usize> Dop853<N> {
                 (9, A1210),
                 (10, A1211),
             ],
-            &mut y,
-        );
-        sys.rhs_on(t + h, &fc[10], piece, &y, &mut k[11]);
-        // The 8th-order slope Σ b_i k_i, kept for the 3rd-order error estimate.
-        let mut slope = [0.0; N];
-        for i in 0..N {
-            slope[i] = B1 * k[0][i]
-                + B6 * k[5][i]
-                + B7 * k[6][i]
-                + B8 * k[7][i]
-                + B9 * k[8][i]
-                + B10 * k[9][i]
-                + B11 * k[10][i]
-                + B12 * k[11][i];
-            x_new[i] = x[i] + h * slope[i];
-        }
-        let (mut err5, mut err3) = (0.0, 0.0);
-        for i in 0..self.n_err {
-            let sk = self.tol.atol + self.tol.rtol * x[i].abs().max(x_new[i].abs());
-            let e3 = slope[i] - BHH1 * k[0][i] - BHH2 * k[8][i] - BHH3 * k[11][i];
-            err3 += (e3 / sk) * (e3 / sk);
-            let e5 = ER1 * k[0][i]
-                + ER6 * k[5][i]
-                + ER7 * k[6][i]
-                + ER8 * k[7][i]
-                + ER9 * k[8][i]
-                + ER10 * k[9][i]
-                + ER11 * k[10][i]
-                + ER12 * k[11][i];
-            err5 += (e5 / sk) * (e5 / sk);
-        }
-        let mut deno = err5 + 0.01 * err3;
-        if deno <= 0.0 {
-            deno = 1.0;
-        }
-        h.abs() * err5 * (1.0 / (self.n_norm * deno)).sqrt()
-    }
+        ),
+    ],
+    b: Row::new(
+        Sum::Terms,
+        &[
+            (0, B1),
+            (5, B6),
+            (6, B7),
+            (7, B8),
+            (8, B9),
+            (9, B10),
+            (10, B11),
+            (11, B12),
+        ],
+    ),
+    end_in_error: false,
+    dense_stages: &[
+        (
+            C14,
+            Row::new(
+                Sum::FromZero,
+                &[
+                    (0, A141),
+                    (6, A147),
+                    (7, A148),
+                    (8, A149),
+                    (9, A1410),
+                    (10, A1411),
+                    (11, A1412),
+                    (END, A1413),
+                ],
+            ),
+        ),
+        (
+            C15,
+            Row::new(
+                Sum::FromZero,
+                &[
+                    (0, A151),
+                    (5, A156),
+                    (6, A157),
+                    (7, A158),
+                    (10, A1511),
+                    (11, A1512),
+                    (END, A1513),
+                    (13, A1514),
+                ],
+            ),
+        ),
+        (
+            C16,
+            Row::new(
+                Sum::FromZero,
+                &[
+                    (0, A161),
+                    (5, A166),
+                    (6, A167),
+                    (7, A168),
+                    (8, A169),
+                    (END, A1613),
+                    (13, A1614),
+                    (14, A1615),
+                ],
+            ),
+        ),
+    ],
+    dense_rows: &[
+        Row::new(Sum::FromZero, &D4),
+        Row::new(Sum::FromZero, &D5),
+        Row::new(Sum::FromZero, &D6),
+        Row::new(Sum::FromZero, &D7),
+    ],
+};
 
-    /// Make the dense output of the last accepted step (three more evaluations) unless made.
-    fn prepare_dense<S: System<N>>(&mut self, sys: &S) {
-        if self.dense_ready || self.h_last == 0.0 {
-            return;
-        }
-        let (x0, x1) = (self.x_old, self.x);
-        let step = (self.t_old, &x0, &x1, self.h_last);
-        dense_coefficients(sys, step, self.last_piece, &mut self.k, &mut self.cont);
-        self.dense_ready = true;
+/// DOP853's error norm of a trial from `x` to `x_new` with stages 1–12 in `k` and the
+/// 8th-order slope Σ bⱼ kⱼ: the 5th-order estimate, its norm divided by that of the blend
+/// with the 3rd-order one, err5 / √(err5 + 0.01 err3) (≤ 1 accepts). Each component is scaled
+/// by atol + rtol·max(|x|, |x_new|).
+pub(super) fn error_norm<const N: usize>(
+    k: &[[f64; N]],
+    x: &[f64; N],
+    x_new: &[f64; N],
+    slope: &[f64; N],
+    h: f64,
+    norm: &Norm,
+) -> f64 {
+    let (mut err5, mut err3) = (0.0, 0.0);
+    for i in 0..norm.n_err {
+        let sk = norm.atol + norm.rtol * x[i].abs().max(x_new[i].abs());
+        let e3 = slope[i] - BHH1 * k[0][i] - BHH2 * k[8][i] - BHH3 * k[11][i];
+        err3 += (e3 / sk) * (e3 / sk);
+        let e5 = ER1 * k[0][i]
+            + ER6 * k[5][i]
+            + ER7 * k[6][i]
+            + ER8 * k[7][i]
+            + ER9 * k[8][i]
+            + ER10 * k[9][i]
+            + ER11 * k[10][i]
+            + ER12 * k[11][i];
+        err5 += (e5 / sk) * (e5 / sk);
     }
-
-    /// Dense output: the state at `t` inside the last accepted step (7th-order continuous
-    /// extension), for components `0..m`. Makes the extension on first use in a step (three
-    /// evaluations of `sys`).
-    pub fn dense<S: System<N>>(&mut self, sys: &S, t: f64, out: &mut [f64; N], m: usize) {
-        if self.h_last == 0.0 {
-            out[..m].copy_from_slice(&self.x[..m]);
-            return;
-        }
-        self.prepare_dense(sys);
-        let s = (t - self.t_old) / self.h_last;
-        interpolate(&self.cont, s, out, m);
+    let mut deno = err5 + 0.01 * err3;
+    if deno <= 0.0 {
+        deno = 1.0;
     }
-
-    /// Step until the current time is at or past `t`, then return the state at `t` by dense
-    /// output (components `0..m`).
-    pub fn advance_to<S: System<N>>(
-        &mut self,
-        sys: &S,
-        t: f64,
-        out: &mut [f64; N],
-        m: usize,
-    ) -> Result<(), IntegrationError> {
-        while self.t < t {
-            self.step(sys)?;
-        }
-        if self.t == t {
-            out[..m].copy_from_slice(&self.x[..m]);
-        } else {
-            self.dense(sys, t, out, m);
-        }
-        Ok(())
-    }
-}
-
-/// The dense-output coefficients of a step of size h from (t0, x0) to x1 whose stages 1–12 and
-/// end derivative are in `k` (slots 0..13): the three extra stages go into slots 13..16.
-fn dense_coefficients<S: System<N>, const N: usize>(
-    sys: &S,
-    (t0, x0, x1, h): (f64, &[f64; N], &[f64; N], f64),
-    piece: Piece,
-    k: &mut [[f64; N]; 16],
-    cont: &mut [[f64; N]; 8],
-) {
-    let mut y = [0.0; N];
-    combine(
-        x0,
-        h,
-        k,
-        [
-            (0, A141),
-            (6, A147),
-            (7, A148),
-            (8, A149),
-            (9, A1410),
-            (10, A1411),
-            (11, A1412),
-            (FNEW, A1413),
-        ],
-        &mut y,
-    );
-    let t = t0 + C14 * h;
-    sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut k[13]);
-    combine(
-        x0,
-        h,
-        k,
-        [
-            (0, A151),
-            (5, A156),
-            (6, A157),
-            (7, A158),
-            (10, A1511),
-            (11, A1512),
-            (FNEW, A1513),
-            (13, A1514),
-        ],
-        &mut y,
-    );
-    let t = t0 + C15 * h;
-    sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut k[14]);
-    combine(
-        x0,
-        h,
-        k,
-        [
-            (0, A161),
-            (5, A166),
-            (6, A167),
-            (7, A168),
-            (8, A169),
-            (FNEW, A1613),
-            (13, A1614),
-            (14, A1615),
-        ],
-        &mut y,
-    );
-    let t = t0 + C16 * h;
-    sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut k[15]);
-    // Rows of d: the coefficients of stages 1, 6..=12, the end derivative and stages 14..=16.
-    const D: [[f64; 12]; 4] = [
-        [
-            D41, D46, D47, D48, D49, D410, D411, D412, D413, D414, D415, D416,
-        ],
-        [
-            D51, D56, D57, D58, D59, D510, D511, D512, D513, D514, D515, D516,
-        ],
-        [
-            D61, D66, D67, D68, D69, D610, D611, D612, D613, D614, D615, D616,
-        ],
-        [
-            D71, D76, D77, D78, D79, D710, D711, D712, D713, D714, D715, D716,
-        ],
-    ];
-    const SLOTS: [usize; 12] = [0, 5, 6, 7, 8, 9, 10, 11, FNEW, 13, 14, 15];
-    for i in 0..N {
-        let ydiff = x1[i] - x0[i];
-        let bspl = h * k[0][i] - ydiff;
-        cont[0][i] = x0[i];
-        cont[1][i] = ydiff;
-        cont[2][i] = bspl;
-        cont[3][i] = ydiff - h * k[FNEW][i] - bspl;
-        for (r, row) in D.iter().enumerate() {
-            let mut s = 0.0;
-            for (c, &slot) in SLOTS.iter().enumerate() {
-                s += row[c] * k[slot][i];
-            }
-            cont[4 + r][i] = h * s;
-        }
-    }
-}
-
-/// The 7th-order continuous extension at fraction s of the step, components 0..m (Hairer's
-/// contd8).
-#[inline]
-fn interpolate<const N: usize>(cont: &[[f64; N]; 8], s: f64, out: &mut [f64; N], m: usize) {
-    let s1 = 1.0 - s;
-    for i in 0..m.min(N) {
-        let conpar = cont[4][i] + s * (cont[5][i] + s1 * (cont[6][i] + s * cont[7][i]));
-        out[i] = cont[0][i] + s * (cont[1][i] + s1 * (cont[2][i] + s * (cont[3][i] + s1 * conpar)));
-    }
+    h.abs() * err5 * (1.0 / (norm.n_norm * deno)).sqrt()
 }

@@ -18,9 +18,9 @@
 // Index loops mirror the published algorithms term by term.
 #![allow(clippy::needless_range_loop)]
 
-use super::dp5::{IntegrationError, StepCounts, Tolerances};
 use super::integrator::{Integrator, Method};
 use super::system::System;
+use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 
 /// Largest matrix the eigenvalue routine takes.
 pub const MAX_N: usize = 10;

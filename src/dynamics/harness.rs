@@ -4,7 +4,6 @@
 //! boundaries. The numbers these produce are the "Speed" and "Reference problems" of docs/dynamics.md
 //! figures (MODEL.md §9–10); the problems themselves live in [`super::reference`].
 
-use super::dp5::{IntegrationError, StepCounts, Tolerances};
 use super::forcing::Excitation;
 use super::integrator::{Integrator, Method};
 use super::lyapunov::renormalise;
@@ -12,6 +11,7 @@ use super::model::{Forced, Model};
 use super::poincare::section_tau;
 use super::reference::{monodromy2, Mathieu, MATHIEU_PERIOD};
 use super::system::System;
+use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 use nalgebra::allocator::Allocator;
 use nalgebra::linalg::balancing::balance_parlett_reinsch;
 use nalgebra::{DMatrix, DefaultAllocator, DimDiff, DimSub, OMatrix, SMatrix, Schur, U1};

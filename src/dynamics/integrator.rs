@@ -1,30 +1,72 @@
-//! The integrator of one run, chosen by `dynamics.integrator.method` (MODEL.md §9): DP5
-//! ([`super::dp5::Dp5`]) or DOP853 ([`super::dop853::Dop853`]) behind one interface, so that
-//! the transient, the record, the monodromy and the shooting flows step, sample and locate
-//! the kinks p̄ = ±1 the same way whichever pair is used. A match per call; nothing is
-//! allocated.
+//! The one step-control loop of the explicit Runge–Kutta pairs of MODEL.md §9: DP5
+//! ([`super::dp5`]) or DOP853 ([`super::dop853`]), chosen by `dynamics.integrator.method`,
+//! each its coefficient data ([`super::tableau::Tableau`]), its error estimate and its
+//! step-size controller; everything else is one code for both. So the transient, the record,
+//! the monodromy and the shooting flows step, sample and locate the kinks p̄ = ±1 the same
+//! way whichever pair is used:
+//!
+//! - a step evaluates every stage on the [`Piece`] of its start ([`System::rhs_on`]) when
+//!   events are on, and a trial across a sign change of [`System::switching`] is replaced by
+//!   one that ends just past it, found on the trial's continuous extension
+//!   ([`super::events`]);
+//! - dense output is made on demand, from the stages the step already evaluated (and, for
+//!   DOP853, three more evaluations), only for a step in which it is asked for;
+//! - the error norm runs over the first `n_err` components only, so a tangent vector or a
+//!   fundamental matrix can ride along without steering the steps.
+//!
+//! The state is a fixed-size array `[f64; N]`; a step allocates nothing.
 
-use super::dop853::Dop853;
-use super::dp5::{Dp5, IntegrationError, StepCounts, Tolerances};
-use super::system::System;
+// Index loops over the components of fixed-size states.
+#![allow(clippy::needless_range_loop)]
+
+use super::control::Control;
+use super::dop853;
+use super::dp5;
+use super::events::{
+    crosses, enter_piece, look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS,
+};
+use super::system::{Forcing, Piece, System, ANY_PIECE};
+use super::tableau::{
+    combine, dense_coefficients, interpolate, Norm, Span, Tableau, CONT_ROWS, MAX_STAGES, SLOTS,
+};
+use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 pub use crate::config::IntegratorMethod as Method;
 
-/// DP5 or DOP853 on a state of N components.
+/// DP5 or DOP853 on a state of N components: the current point, the stages of the last
+/// accepted step (for its dense output), the controller's memory and the step counts.
 #[derive(Debug, Clone)]
-pub enum Integrator<const N: usize> {
-    /// Dormand–Prince 5(4).
-    Dp5(Dp5<N>),
-    /// Dormand–Prince 8(5,3).
-    Dop853(Dop853<N>),
-}
-
-macro_rules! both {
-    ($self:expr, $i:ident => $e:expr) => {
-        match $self {
-            Integrator::Dp5($i) => $e,
-            Integrator::Dop853($i) => $e,
-        }
-    };
+pub struct Integrator<const N: usize> {
+    method: Method,
+    tab: &'static Tableau,
+    control: Control,
+    tol: Tolerances,
+    norm: Norm,
+    t: f64,
+    x: [f64; N],
+    /// f(t, x) at the current point (FSAL: the end derivative of the previous step, on the
+    /// piece the next step is on).
+    f: [f64; N],
+    h: f64,
+    t_old: f64,
+    h_last: f64,
+    x_old: [f64; N],
+    k: [[f64; N]; SLOTS],
+    /// The continuous extension of the last accepted step (valid when `dense_ready`).
+    cont: [[f64; N]; CONT_ROWS],
+    dense_ready: bool,
+    accepted: u64,
+    rejected: u64,
+    events: bool,
+    /// The forcing at the end of the last trial step (its last stage, the end derivative and
+    /// the switching function share it).
+    forcing_end: Forcing,
+    /// The switching function at the current point, when known (events only).
+    g_now: Option<f64>,
+    /// The piece of the current point, whose formula the next step evaluates (events only;
+    /// None: not known yet, and `f` possibly of another piece).
+    piece: Option<Piece>,
+    /// The piece the last accepted step was evaluated on (its dense output's extra stages).
+    last_piece: Piece,
 }
 
 impl<const N: usize> Integrator<N> {
@@ -37,95 +79,421 @@ impl<const N: usize> Integrator<N> {
         tol: Tolerances,
         n_err: usize,
     ) -> Self {
-        match method {
-            Method::Dp5 => Integrator::Dp5(Dp5::new(sys, t0, x0, tol, n_err)),
-            Method::Dop853 => Integrator::Dop853(Dop853::new(sys, t0, x0, tol, n_err)),
-        }
+        let (tab, control) = match method {
+            Method::Dp5 => (&dp5::TABLEAU, Control::pi()),
+            Method::Dop853 => (&dop853::TABLEAU, Control::hairer()),
+        };
+        let mut f = [0.0; N];
+        sys.rhs(t0, x0, &mut f);
+        let n_err = n_err.clamp(1, N);
+        let mut me = Integrator {
+            method,
+            tab,
+            control,
+            tol,
+            norm: Norm {
+                atol: tol.atol,
+                rtol: tol.rtol,
+                n_err,
+                n_norm: n_err as f64,
+            },
+            t: t0,
+            x: *x0,
+            f,
+            h: 0.0,
+            t_old: t0,
+            h_last: 0.0,
+            x_old: *x0,
+            k: [[0.0; N]; SLOTS],
+            cont: [[0.0; N]; CONT_ROWS],
+            dense_ready: false,
+            accepted: 0,
+            rejected: 0,
+            events: false,
+            forcing_end: [0.0; 4],
+            g_now: None,
+            piece: None,
+            last_piece: ANY_PIECE,
+        };
+        me.h = me.initial_step(sys);
+        me
     }
 
     /// The method.
     pub fn method(&self) -> Method {
-        match self {
-            Integrator::Dp5(_) => Method::Dp5,
-            Integrator::Dop853(_) => Method::Dop853,
-        }
+        self.method
     }
 
-    /// Locate sign changes of [`System::switching`] as events ([`Dp5::set_events`]).
+    /// Locate sign changes of [`System::switching`] (the kinks p̄ = ±1 of the gear model):
+    /// a trial step across one is replaced by a step that ends just past the crossing,
+    /// found on the trial's dense output, so no step straddles a kink, and every stage of a
+    /// step is evaluated on the [`Piece`] of the step's start ([`System::rhs_on`]), so that
+    /// no stage sees the other side of a kink the step ends just past. Off by default.
     pub fn set_events(&mut self, on: bool) {
-        both!(self, i => i.set_events(on))
+        self.events = on;
+        self.piece = None;
     }
 
-    /// Divide the squared error sum by `count` ([`Dp5::set_norm_count`]).
+    /// Divide the squared error sum by `count` instead of `n_err`: for a state whose
+    /// controlled components include some that stay identically zero (the bearing
+    /// coordinates of the 1-DOF model), so that they do not loosen the RMS norm.
     pub fn set_norm_count(&mut self, count: usize) {
-        both!(self, i => i.set_norm_count(count))
+        self.norm.n_norm = count.clamp(1, self.norm.n_err) as f64;
     }
 
-    /// Set the size of the next trial step.
+    /// Set the size of the next trial step (fixed-step use in convergence studies).
     pub fn set_step(&mut self, h: f64) {
-        both!(self, i => i.set_step(h))
+        self.h = h;
     }
 
     /// Current time.
     pub fn t(&self) -> f64 {
-        both!(self, i => i.t())
+        self.t
     }
 
     /// Current state.
     pub fn x(&self) -> &[f64; N] {
-        both!(self, i => i.x())
+        &self.x
     }
 
     /// Accepted steps so far.
     pub fn accepted(&self) -> u64 {
-        both!(self, i => i.accepted())
+        self.accepted
     }
 
     /// Rejected steps so far.
     pub fn rejected(&self) -> u64 {
-        both!(self, i => i.rejected())
+        self.rejected
     }
 
     /// Accepted and rejected steps so far.
     pub fn counts(&self) -> StepCounts {
-        both!(self, i => i.counts())
-    }
-
-    /// Size of the next trial step.
-    pub fn next_step(&self) -> f64 {
-        both!(self, i => i.next_step())
-    }
-
-    /// Start and end time of the last accepted step.
-    pub fn last_step(&self) -> (f64, f64) {
-        both!(self, i => i.last_step())
-    }
-
-    /// Multiply components `range` of the current state by `factor` ([`Dp5::scale`]).
-    pub fn scale(&mut self, range: std::ops::Range<usize>, factor: f64) {
-        both!(self, i => i.scale(range, factor))
-    }
-
-    /// Replace the current state by `x` ([`Dp5::reset_state`]).
-    pub fn reset_state<S: System<N>>(&mut self, sys: &S, x: &[f64; N]) {
-        both!(self, i => i.reset_state(sys, x))
-    }
-
-    /// Take one accepted step.
-    pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
-        both!(self, i => i.step(sys))
-    }
-
-    /// Dense output at `t` inside the last accepted step, components `0..m` (DOP853 makes
-    /// its extension on first use in a step, with three evaluations of `sys`).
-    pub fn dense<S: System<N>>(&mut self, sys: &S, t: f64, out: &mut [f64; N], m: usize) {
-        match self {
-            Integrator::Dp5(i) => i.dense(t, out, m),
-            Integrator::Dop853(i) => i.dense(sys, t, out, m),
+        StepCounts {
+            accepted: self.accepted,
+            rejected: self.rejected,
         }
     }
 
-    /// Step until the current time is at or past `t`, then the state at `t` by dense output.
+    /// Size of the next trial step, as the controller chose it.
+    pub fn next_step(&self) -> f64 {
+        self.h
+    }
+
+    /// Start and end time of the last accepted step (equal before the first step).
+    pub fn last_step(&self) -> (f64, f64) {
+        (self.t_old, self.t)
+    }
+
+    /// Multiply components `range` of the current state by `factor` (with their FSAL
+    /// derivative). Valid only for components whose equations are linear and homogeneous in
+    /// themselves — a tangent vector or fundamental matrix — as in Benettin renormalisation.
+    /// Dense output of those components over the last step is invalid afterwards (DOP853's:
+    /// of all components, it then gives the current state).
+    pub fn scale(&mut self, range: std::ops::Range<usize>, factor: f64) {
+        for i in range {
+            self.x[i] *= factor;
+            self.f[i] *= factor;
+        }
+        self.dense_ready = false;
+        if self.method == Method::Dop853 {
+            self.h_last = 0.0;
+        }
+        self.g_now = None;
+    }
+
+    /// Replace the current state by `x` (same time, same next step size), re-evaluating the
+    /// derivative. Dense output over the last step is invalid afterwards (it gives the
+    /// current state).
+    pub fn reset_state<S: System<N>>(&mut self, sys: &S, x: &[f64; N]) {
+        self.x = *x;
+        sys.rhs(self.t, &self.x, &mut self.f);
+        self.dense_ready = false;
+        self.h_last = 0.0;
+        self.g_now = None;
+        self.piece = None;
+    }
+
+    /// The piece of the current point (events only), found, with `f` re-evaluated on it, when
+    /// not known.
+    fn current_piece<S: System<N>>(&mut self, sys: &S) -> Piece {
+        *self
+            .piece
+            .get_or_insert_with(|| enter_piece(sys, self.t, &self.x, &mut self.f))
+    }
+
+    /// Hairer's starting step (HNW I, §II.4) for the pair's order: from ‖x‖, ‖f‖ and a trial
+    /// Euler step.
+    fn initial_step<S: System<N>>(&self, sys: &S) -> f64 {
+        let (atol, rtol, n_err) = (self.norm.atol, self.norm.rtol, self.norm.n_err);
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..n_err {
+            let sk = atol + rtol * self.x[i].abs();
+            dnf += (self.f[i] / sk).powi(2);
+            dny += (self.x[i] / sk).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(self.tol.h_max);
+        let mut x1 = [0.0; N];
+        for (x1, (x, f)) in x1.iter_mut().zip(self.x.iter().zip(&self.f)) {
+            *x1 = x + h * f;
+        }
+        let mut f1 = [0.0; N];
+        sys.rhs(self.t + h, &x1, &mut f1);
+        let mut der2 = 0.0;
+        for i in 0..n_err {
+            let sk = atol + rtol * self.x[i].abs();
+            der2 += ((f1[i] - self.f[i]) / sk).powi(2);
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / self.tab.order as f64)
+        };
+        (100.0 * h).min(h1).min(self.tol.h_max).max(self.tol.h_min)
+    }
+
+    /// Take one accepted step (retrying rejected ones internally).
+    pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
+        let mut resume: Option<f64> = None;
+        let mut refinements = 0;
+        let (g_start, piece) = if self.events {
+            let g = self.g_now.unwrap_or_else(|| sys.switching(self.t, &self.x));
+            (g, self.current_piece(sys))
+        } else {
+            (0.0, ANY_PIECE)
+        };
+        loop {
+            if self.accepted + self.rejected >= self.tol.max_steps {
+                return Err(IntegrationError::StepBudget {
+                    steps: self.accepted + self.rejected,
+                });
+            }
+            if self.h < self.tol.h_min {
+                return Err(IntegrationError::StepSizeUnderflow { t: self.t });
+            }
+            let h = self.h;
+            let mut x_new = [0.0; N];
+            let err = self.attempt(sys, h, piece, &mut x_new);
+            let (mut g_end, mut end_piece) = (0.0, piece);
+            if self.events {
+                g_end = sys.switching_forced(self.t + h, &self.forcing_end, &x_new);
+                end_piece = sys.piece(self.t + h, &self.forcing_end, &x_new);
+                if traversed(piece, end_piece, g_start, g_end) {
+                    self.rejected += 1;
+                    self.h = 0.5 * h;
+                    continue;
+                }
+                let h_star = self.event_step(sys, h, piece, &x_new, g_start, g_end);
+                if let Some(h_star) = h_star.filter(|_| refinements < MAX_EVENT_REFINEMENTS) {
+                    // The trial is wasted: count it, and step to just past the crossing. The
+                    // interpolant of a trial across a kink locates it only roughly; the
+                    // shorter retry locates it again until it ends just past it.
+                    self.rejected += 1;
+                    resume.get_or_insert(h);
+                    refinements += 1;
+                    self.h = h_star;
+                    continue;
+                }
+            }
+            if err.is_finite() && err <= 1.0 {
+                self.accept(sys, h, piece, end_piece, x_new)?;
+                self.h = self.control.accepted(h, err, self.tol.h_max);
+                if let Some(h_old) = resume {
+                    self.h = self.h.max(h_old).min(self.tol.h_max);
+                }
+                if self.events {
+                    self.piece = Some(end_piece);
+                    self.g_now = Some(g_end);
+                    self.look_ahead(h, g_start, g_end);
+                }
+                return Ok(());
+            }
+            self.rejected += 1;
+            self.h = self.control.rejected(h, err);
+        }
+    }
+
+    /// After an accepted step of size h along which the switching function went from
+    /// `g_start` to `g_end`: when it is heading for zero, cap the next step at
+    /// [`super::events::EVENT_LOOKAHEAD`] times the time its secant needs to reach zero. The
+    /// end-of-step sign test alone misses a graze, or a full traverse of the backlash, that
+    /// begins and ends inside one step; with the cap, a step that approaches a kink ends
+    /// beyond the secant's zero, inside the dip of a parabolic graze (so the crossing is
+    /// located), without creeping towards a crossing that is really there.
+    fn look_ahead(&mut self, h: f64, g_start: f64, g_end: f64) {
+        self.h = look_ahead(self.h, h, g_start, g_end, 4.0 * self.tol.h_min);
+    }
+
+    /// If the trial step of size h (stages in `self.k`, end `x_new`) crosses a sign change
+    /// of the switching function g, the step size that ends just past it: where g has gone
+    /// [`super::events::EVENT_DEPTH`] beyond zero, found by Illinois regula falsi on the
+    /// trial's continuous extension (for DOP853 four more evaluations, on a crossing step
+    /// only). Ending a little past the kink makes the step land beyond it although the
+    /// retried solution differs from the trial's interpolant (a kink in the last instant of
+    /// a step costs nothing, whereas one at the start of the next step makes every stage but
+    /// the first see the other side: an O(h) error in a tangent vector or fundamental
+    /// matrix), and the depth, far above round-off, stops the search from chasing the
+    /// surface at the 1e-15 level. None when there is no crossing or the trial already ends
+    /// less than the depth past it.
+    fn event_step<S: System<N>>(
+        &mut self,
+        sys: &S,
+        h: f64,
+        piece: Piece,
+        x_new: &[f64; N],
+        g0: f64,
+        g1: f64,
+    ) -> Option<f64> {
+        if !crosses(g0, g1) {
+            return None;
+        }
+        // The trial's own end derivative and continuous extension (the extension into a
+        // scratch copy, so that the last accepted step's stays as it was).
+        let end = self.tab.stages();
+        if !self.tab.end_in_error {
+            sys.rhs_on(
+                self.t + h,
+                &self.forcing_end,
+                piece,
+                x_new,
+                &mut self.k[end],
+            );
+        }
+        let mut cont = [[0.0; N]; CONT_ROWS];
+        let span = Span {
+            t0: self.t,
+            x0: &self.x,
+            x1: x_new,
+            h,
+        };
+        dense_coefficients(self.tab, sys, span, piece, &mut self.k, &mut cont);
+        let rows = self.tab.cont_rows();
+        let mut y = [0.0; N];
+        let g = |s: f64| {
+            interpolate(&cont, rows, s, &mut y, N);
+            sys.switching(self.t + s * h, &y)
+        };
+        // no shorter than a few h_min
+        past_crossing(g, g0, g1).map(|s| (s * h).max(4.0 * self.tol.h_min).min(h))
+    }
+
+    /// Take the trial of size h evaluated on `piece`, ending on `end_piece` (the piece of the
+    /// next step's first stage; both [`ANY_PIECE`] without events).
+    fn accept<S: System<N>>(
+        &mut self,
+        sys: &S,
+        h: f64,
+        piece: Piece,
+        end_piece: Piece,
+        x_new: [f64; N],
+    ) -> Result<(), IntegrationError> {
+        // v·0 is NaN exactly when v is infinite or NaN: one pass without a branch per component.
+        if x_new.iter().fold(0.0, |acc, v| acc + v * 0.0).is_nan() {
+            return Err(IntegrationError::NonFinite { t: self.t });
+        }
+        self.accepted += 1;
+        self.t_old = self.t;
+        self.h_last = h;
+        self.x_old = self.x;
+        self.x = x_new;
+        self.t += h;
+        self.last_piece = piece;
+        // the step's own end derivative (its dense output), and the next step's first stage
+        // on the piece that step is on
+        let end = self.tab.stages();
+        if !self.tab.end_in_error {
+            sys.rhs_on(self.t, &self.forcing_end, piece, &self.x, &mut self.k[end]);
+        }
+        self.f = self.k[end];
+        if end_piece != piece {
+            sys.rhs_on(self.t, &self.forcing_end, end_piece, &self.x, &mut self.f);
+        }
+        self.dense_ready = false;
+        Ok(())
+    }
+
+    /// One trial step of size h from the current point, every stage on `piece`: the stages go
+    /// into `self.k`, the solution into `x_new`; returns the pair's scaled error norm (≤ 1
+    /// accepts). The forcing of every stage time is made first (the last stage and the end
+    /// derivative share t + h).
+    fn attempt<S: System<N>>(
+        &mut self,
+        sys: &S,
+        h: f64,
+        piece: Piece,
+        x_new: &mut [f64; N],
+    ) -> f64 {
+        let (t, x, tab) = (self.t, &self.x, self.tab);
+        let stages = tab.stages();
+        let mut fc = [[0.0; 4]; MAX_STAGES - 1];
+        for (fc, c) in fc.iter_mut().zip(tab.c) {
+            *fc = sys.forcing(t + c * h);
+        }
+        self.forcing_end = fc[stages - 2];
+        let k = &mut self.k;
+        k[0] = self.f;
+        let (mut sum, mut y) = ([0.0; N], [0.0; N]);
+        for s in 1..stages {
+            let (done, next) = k.split_at_mut(s);
+            combine(x, h, done, &tab.a[s - 1], &mut sum, &mut y);
+            sys.rhs_on(t + tab.c[s - 1] * h, &fc[s - 1], piece, &y, &mut next[0]);
+        }
+        // `sum` is left holding the slope Σ b kᵢ (DOP853's 3rd-order estimate reads it)
+        combine(x, h, &k[..], &tab.b, &mut sum, x_new);
+        if tab.end_in_error {
+            sys.rhs_on(t + h, &self.forcing_end, piece, x_new, &mut k[stages]);
+        }
+        match self.method {
+            Method::Dp5 => dp5::error_norm(&k[..], x, x_new, h, &self.norm),
+            Method::Dop853 => dop853::error_norm(&k[..], x, x_new, &sum, h, &self.norm),
+        }
+    }
+
+    /// Make the dense output of the last accepted step unless made (DOP853: three more
+    /// evaluations).
+    fn prepare_dense<S: System<N>>(&mut self, sys: &S) {
+        if self.dense_ready || self.h_last == 0.0 {
+            return;
+        }
+        let span = Span {
+            t0: self.t_old,
+            x0: &self.x_old,
+            x1: &self.x,
+            h: self.h_last,
+        };
+        dense_coefficients(
+            self.tab,
+            sys,
+            span,
+            self.last_piece,
+            &mut self.k,
+            &mut self.cont,
+        );
+        self.dense_ready = true;
+    }
+
+    /// Dense output: the state at `t` inside the last accepted step (DP5's 4th-order, DOP853's
+    /// 7th-order continuous extension), for components `0..m` (the rest of `out` is left as
+    /// it is). Makes the extension on first use in a step (DOP853: three evaluations of
+    /// `sys`).
+    pub fn dense<S: System<N>>(&mut self, sys: &S, t: f64, out: &mut [f64; N], m: usize) {
+        if self.h_last == 0.0 {
+            out[..m].copy_from_slice(&self.x[..m]);
+            return;
+        }
+        self.prepare_dense(sys);
+        let s = (t - self.t_old) / self.h_last;
+        interpolate(&self.cont, self.tab.cont_rows(), s, out, m);
+    }
+
+    /// Step until the current time is at or past `t`, then return the state at `t` by dense
+    /// output (components `0..m`).
     pub fn advance_to<S: System<N>>(
         &mut self,
         sys: &S,
@@ -133,7 +501,15 @@ impl<const N: usize> Integrator<N> {
         out: &mut [f64; N],
         m: usize,
     ) -> Result<(), IntegrationError> {
-        both!(self, i => i.advance_to(sys, t, out, m))
+        while self.t < t {
+            self.step(sys)?;
+        }
+        if self.t == t {
+            out[..m].copy_from_slice(&self.x[..m]);
+        } else {
+            self.dense(sys, t, out, m);
+        }
+        Ok(())
     }
 }
 

@@ -10,9 +10,9 @@
 //! half of the record. [`benettin_two_trajectory`] is the independent cross-check used in the
 //! tests: two nearby trajectories, their separation renormalised the same way.
 
-use super::dp5::{Dp5, IntegrationError, Tolerances};
 use super::integrator::{Integrator, Method};
 use super::system::System;
+use super::tolerances::{IntegrationError, Tolerances};
 
 /// A finished estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -179,8 +179,8 @@ pub fn benettin_two_trajectory<S: System<N>, const N: usize, const M: usize>(
     let mut z = [0.0; M];
     z[..N].copy_from_slice(x0);
     z[N..].copy_from_slice(x0);
-    let mut dp = Dp5::new(&pair, 0.0, &z, tol, N);
-    let pull_back = |dp: &mut Dp5<M>| {
+    let mut dp = Integrator::new(Method::Dp5, &pair, 0.0, &z, tol, N);
+    let pull_back = |dp: &mut Integrator<M>| {
         let x = *dp.x();
         let d = (0..N)
             .map(|i| (x[N + i] - x[i]).powi(2))

@@ -9,6 +9,7 @@
 //! The only thing this layer knows about gears is [`crate::mesh::Coefficients`].
 
 pub mod classify;
+pub mod control;
 pub mod dop853;
 pub mod dp5;
 pub mod events;
@@ -23,9 +24,10 @@ pub mod orbit;
 pub mod poincare;
 pub mod reference;
 pub mod system;
+pub mod tableau;
+pub mod tolerances;
 
 pub use classify::{OrbitClass, Verification};
-pub use dp5::{Dp5, IntegrationError, StepCounts, Tolerances};
 pub use floquet::Critical;
 pub use integrator::{Integrator, Method};
 pub use model::Model;
@@ -34,3 +36,4 @@ pub use orbit::{
     OrbitSettings, OrbitStatus, Trace,
 };
 pub use system::System;
+pub use tolerances::{IntegrationError, StepCounts, Tolerances};

@@ -19,11 +19,11 @@
 //!   DOP853 integrator to Hairer's.
 //! - The study's gear pair at the seed defaults ([`gear_seed`]), for benchmarks.
 
-use super::dp5::{Dp5, IntegrationError, Tolerances};
 use super::integrator::{Integrator, Method};
 use super::lyapunov::LleSchedule;
 use super::model::Model;
 use super::system::System;
+use super::tolerances::{IntegrationError, Tolerances};
 use crate::config::{DynamicsConfig, SweepFile};
 use crate::mesh::Coefficients;
 use std::f64::consts::{PI, TAU};
@@ -299,7 +299,7 @@ pub fn monodromy2<L: Linear2 + Copy>(
 ) -> Result<[f64; 4], IntegrationError> {
     let sys = WithFundamental(system);
     let x0 = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
-    let mut dp = Dp5::new(&sys, 0.0, &x0, tol, 6);
+    let mut dp = Integrator::new(Method::Dp5, &sys, 0.0, &x0, tol, 6);
     let mut out = [0.0; 6];
     dp.advance_to(&sys, period, &mut out, 6)?;
     // columns: Φ e1 = (out[2], out[3]), Φ e2 = (out[4], out[5])

@@ -32,7 +32,7 @@ pub trait System<const N: usize> {
     fn rhs(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]);
 
     /// A switching function whose sign changes where the right-hand side has a kink (for
-    /// event location, [`super::dp5::Dp5::set_events`]); the default never changes sign.
+    /// event location, [`super::integrator::Integrator::set_events`]); the default never changes sign.
     fn switching(&self, _t: f64, _x: &[f64]) -> f64 {
         1.0
     }

@@ -14,9 +14,9 @@
 use super::refine::Probe;
 use super::series::{BranchKind, Point, Series};
 use crate::dynamics::classify::{classify, detect_period};
-use crate::dynamics::dp5::{Dp5, Tolerances};
 use crate::dynamics::floquet::{eigenvalues, fundamental_matrix};
-use crate::dynamics::integrator::Method;
+use crate::dynamics::integrator::{Integrator, Method};
+use crate::dynamics::Tolerances;
 use crate::dynamics::{OrbitClass, System};
 use std::f64::consts::TAU;
 
@@ -190,7 +190,7 @@ impl Probe for Duffing {
         let sys = DuffingRhs { d: *self, omega };
         let period = TAU / omega;
         let x0 = [start[0], start[1]];
-        let mut dp = Dp5::new(&sys, 0.0, &x0, DUFFING_TOL, 2);
+        let mut dp = Integrator::new(Method::Dp5, &sys, 0.0, &x0, DUFFING_TOL, 2);
         let mut x = x0;
         let mut k = 0u64;
         let mut prev = x0;

@@ -1,0 +1,222 @@
+//! An explicit embedded Runge–Kutta pair of MODEL.md §9 as coefficient data — its nodes, its
+//! stage rows, its solution row and its continuous extension ([`Tableau`]) — and the kernels
+//! the one driver ([`super::integrator::Integrator`]) evaluates them with: a row's sum over
+//! the stages ([`combine`], [`row_sum`]), the continuous extension's coefficients
+//! ([`dense_coefficients`]) and its evaluation ([`interpolate`]). The two pairs' tableaux are
+//! [`super::dp5::TABLEAU`] and [`super::dop853::TABLEAU`].
+//!
+//! Stage slots: stage j (from 1) is slot j − 1; the derivative at the step's end (the next
+//! step's first stage, FSAL) is the slot after the last stage; the extra stages of the
+//! continuous extension follow it.
+
+// Index loops over the components of fixed-size states.
+#![allow(clippy::needless_range_loop)]
+
+use super::system::{Piece, System};
+
+/// The most stage slots a pair uses (DOP853: 12 stages, the end derivative, 3 more for its
+/// continuous extension).
+pub const SLOTS: usize = 16;
+/// The most stages of a step (DOP853's 12).
+pub const MAX_STAGES: usize = 12;
+/// The most rows of a continuous extension (DOP853's 8).
+pub const CONT_ROWS: usize = 8;
+
+/// How a row's sum is formed: each pair's order of operations as its code had it, kept so
+/// that the results are bit for bit those of before the pairs shared a driver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sum {
+    /// (h a₁) k₁: one term, h times the coefficient first (DOPRI5's second stage).
+    Scaled,
+    /// a₁k₁ + a₂k₂ + …, the products added left to right.
+    Terms,
+    /// 0 + a₁k₁ + a₂k₂ + …: DOP853's rows; equal to [`Sum::Terms`] but for the sign of a zero
+    /// sum.
+    FromZero,
+}
+
+/// One row of coefficients: (stage slot, coefficient) of its nonzero terms, in the order they
+/// are summed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    /// How the sum is formed.
+    pub sum: Sum,
+    /// The terms; at least one.
+    pub terms: &'static [(usize, f64)],
+}
+
+impl Row {
+    /// A row of `terms` summed as `sum`.
+    pub const fn new(sum: Sum, terms: &'static [(usize, f64)]) -> Row {
+        Row { sum, terms }
+    }
+}
+
+/// An embedded explicit Runge–Kutta pair with a continuous extension. What the data cannot
+/// say — the error estimate and the step-size controller — is each pair's own code.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tableau {
+    /// Order of the propagated solution (the exponent of Hairer's starting step is its
+    /// inverse).
+    pub order: u32,
+    /// Nodes c of stages 2, 3, …, s (stage 1 is at c = 0; the last stage of both pairs is at
+    /// c = 1, where the end derivative is also evaluated).
+    pub c: &'static [f64],
+    /// The rows a of stages 2, 3, …, s: stage j's state is x + h Σ a kᵢ.
+    pub a: &'static [Row],
+    /// The propagated solution x + h Σ b kᵢ.
+    pub b: Row,
+    /// Whether the error estimate reads the end derivative: then every trial evaluates it
+    /// (DOPRI5), else only an accepted step does (DOP853).
+    pub end_in_error: bool,
+    /// The continuous extension's extra stages: (node, row), into the slots after the end
+    /// derivative.
+    pub dense_stages: &'static [(f64, Row)],
+    /// The continuous extension's rows h Σ d kᵢ beyond the four every pair shares (x₀,
+    /// x₁ − x₀, and the two that make it match the end slopes).
+    pub dense_rows: &'static [Row],
+}
+
+impl Tableau {
+    /// Stages s of a step, which is also the slot of the end derivative.
+    pub const fn stages(&self) -> usize {
+        self.a.len() + 1
+    }
+
+    /// Rows of the continuous extension.
+    pub const fn cont_rows(&self) -> usize {
+        4 + self.dense_rows.len()
+    }
+}
+
+/// The scaling of the error norm: atol + rtol·|x| per component over the first `n_err`
+/// components, the squared sum divided by `n_norm`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Norm {
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Components (from the first) in the norm.
+    pub n_err: usize,
+    /// What the squared sum is divided by.
+    pub n_norm: f64,
+}
+
+/// Σ a kᵢ of `row` (not [`Sum::Scaled`]) into `sum`, component by component in the row's
+/// order.
+#[inline(always)]
+pub fn row_sum<const N: usize>(k: &[[f64; N]], row: &Row, sum: &mut [f64; N]) {
+    let (first, rest) = row.terms.split_first().expect("a row has a term");
+    let (j, a) = *first;
+    let kj = &k[j];
+    if row.sum == Sum::FromZero {
+        for i in 0..N {
+            sum[i] = 0.0 + a * kj[i];
+        }
+    } else {
+        for i in 0..N {
+            sum[i] = a * kj[i];
+        }
+    }
+    for &(j, a) in rest {
+        let kj = &k[j];
+        for i in 0..N {
+            sum[i] += a * kj[i];
+        }
+    }
+}
+
+/// y = x + h Σ a kᵢ of `row`; `sum` is left holding Σ a kᵢ (but for [`Sum::Scaled`]).
+#[inline(always)]
+pub fn combine<const N: usize>(
+    x: &[f64; N],
+    h: f64,
+    k: &[[f64; N]],
+    row: &Row,
+    sum: &mut [f64; N],
+    y: &mut [f64; N],
+) {
+    if row.sum == Sum::Scaled {
+        let (j, a) = row.terms[0];
+        let (kj, ha) = (&k[j], h * a);
+        for i in 0..N {
+            y[i] = x[i] + ha * kj[i];
+        }
+        return;
+    }
+    row_sum(k, row, sum);
+    for i in 0..N {
+        y[i] = x[i] + h * sum[i];
+    }
+}
+
+/// One step of size h from (t0, x0) to x1 (for its continuous extension).
+#[derive(Debug, Clone, Copy)]
+pub struct Span<'a, const N: usize> {
+    /// Start time.
+    pub t0: f64,
+    /// Start state.
+    pub x0: &'a [f64; N],
+    /// End state.
+    pub x1: &'a [f64; N],
+    /// Step size.
+    pub h: f64,
+}
+
+/// The continuous extension of the step `span` whose stages and end derivative are in `k`:
+/// its extra stages (evaluated on `piece`) into their slots of `k`, its rows into `cont`.
+pub fn dense_coefficients<S: System<N>, const N: usize>(
+    tab: &Tableau,
+    sys: &S,
+    span: Span<'_, N>,
+    piece: Piece,
+    k: &mut [[f64; N]; SLOTS],
+    cont: &mut [[f64; N]; CONT_ROWS],
+) {
+    let Span { t0, x0, x1, h } = span;
+    let end = tab.stages();
+    let (mut sum, mut y) = ([0.0; N], [0.0; N]);
+    for (e, (c, row)) in tab.dense_stages.iter().enumerate() {
+        let (done, next) = k.split_at_mut(end + 1 + e);
+        combine(x0, h, done, row, &mut sum, &mut y);
+        let t = t0 + c * h;
+        sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut next[0]);
+    }
+    for i in 0..N {
+        let ydiff = x1[i] - x0[i];
+        let bspl = h * k[0][i] - ydiff;
+        cont[0][i] = x0[i];
+        cont[1][i] = ydiff;
+        cont[2][i] = bspl;
+        cont[3][i] = ydiff - h * k[end][i] - bspl;
+    }
+    for (r, row) in tab.dense_rows.iter().enumerate() {
+        row_sum(k, row, &mut sum);
+        for i in 0..N {
+            cont[4 + r][i] = h * sum[i];
+        }
+    }
+}
+
+/// The continuous extension with rows `cont[..rows]` at fraction s of its step, components
+/// 0..m: c₀ + s(c₁ + (1 − s)(c₂ + s(c₃ + (1 − s)(…)))), Hairer's `contd5` (5 rows) and
+/// `contd8` (8 rows).
+#[inline]
+pub fn interpolate<const N: usize>(
+    cont: &[[f64; N]; CONT_ROWS],
+    rows: usize,
+    s: f64,
+    out: &mut [f64; N],
+    m: usize,
+) {
+    let s1 = 1.0 - s;
+    for i in 0..m.min(N) {
+        let mut v = cont[rows - 1][i];
+        for r in (0..rows - 1).rev() {
+            let w = if r % 2 == 0 { s } else { s1 };
+            v = cont[r][i] + w * v;
+        }
+        out[i] = v;
+    }
+}
