@@ -21,7 +21,7 @@
 // Index loops mirror the published algorithm term by term; the digits are the published ones.
 #![allow(clippy::needless_range_loop, clippy::excessive_precision)]
 
-use super::tableau::{Norm, Row, Sum, Tableau};
+use super::tableau::{Norm, Pair, Row, Sum, Tableau, SLOTS};
 
 const C2: f64 = 0.526001519587677318785587544488e-1;
 const C3: f64 = 0.789002279381515978178381316732e-1;
@@ -242,7 +242,7 @@ const D7: [(usize, f64); 12] = [
 
 /// DOP853: twelve stages (summed from zero, as its code was written), the 8th-order solution,
 /// and the continuous extension's three stages and four rows of d beyond the shared four.
-pub const TABLEAU: Tableau = Tableau {
+const TABLEAU: Tableau = Tableau {
     order: 8,
     c: &[C2, C3, C4, C5, C6, C7, C8, C9, C10, C11, 1.0],
     a: &[
@@ -372,36 +372,44 @@ pub const TABLEAU: Tableau = Tableau {
     ],
 };
 
-/// DOP853's error norm of a trial from `x` to `x_new` with stages 1–12 in `k` and the
-/// 8th-order slope Σ bⱼ kⱼ: the 5th-order estimate, its norm divided by that of the blend
-/// with the 3rd-order one, err5 / √(err5 + 0.01 err3) (≤ 1 accepts). Each component is scaled
-/// by atol + rtol·max(|x|, |x_new|).
-pub(super) fn error_norm<const N: usize>(
-    k: &[[f64; N]],
-    x: &[f64; N],
-    x_new: &[f64; N],
-    slope: &[f64; N],
-    h: f64,
-    norm: &Norm,
-) -> f64 {
-    let (mut err5, mut err3) = (0.0, 0.0);
-    for i in 0..norm.n_err {
-        let sk = norm.atol + norm.rtol * x[i].abs().max(x_new[i].abs());
-        let e3 = slope[i] - BHH1 * k[0][i] - BHH2 * k[8][i] - BHH3 * k[11][i];
-        err3 += (e3 / sk) * (e3 / sk);
-        let e5 = ER1 * k[0][i]
-            + ER6 * k[5][i]
-            + ER7 * k[6][i]
-            + ER8 * k[7][i]
-            + ER9 * k[8][i]
-            + ER10 * k[9][i]
-            + ER11 * k[10][i]
-            + ER12 * k[11][i];
-        err5 += (e5 / sk) * (e5 / sk);
+/// DOP853 for the driver ([`TABLEAU`] and its error estimate).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dop853;
+
+impl Pair for Dop853 {
+    const TABLEAU: Tableau = TABLEAU;
+
+    /// DOP853's error norm: the 5th-order estimate, its norm divided by that of the blend
+    /// with the 3rd-order one (from the 8th-order slope), err5 / √(err5 + 0.01 err3). Each
+    /// component is scaled by atol + rtol·max(|x|, |x_new|).
+    #[inline(always)]
+    fn error_norm<const N: usize>(
+        k: &[[f64; N]; SLOTS],
+        x: &[f64; N],
+        x_new: &[f64; N],
+        slope: &[f64; N],
+        h: f64,
+        norm: &Norm,
+    ) -> f64 {
+        let (mut err5, mut err3) = (0.0, 0.0);
+        for i in 0..norm.n_err {
+            let sk = norm.atol + norm.rtol * x[i].abs().max(x_new[i].abs());
+            let e3 = slope[i] - BHH1 * k[0][i] - BHH2 * k[8][i] - BHH3 * k[11][i];
+            err3 += (e3 / sk) * (e3 / sk);
+            let e5 = ER1 * k[0][i]
+                + ER6 * k[5][i]
+                + ER7 * k[6][i]
+                + ER8 * k[7][i]
+                + ER9 * k[8][i]
+                + ER10 * k[9][i]
+                + ER11 * k[10][i]
+                + ER12 * k[11][i];
+            err5 += (e5 / sk) * (e5 / sk);
+        }
+        let mut deno = err5 + 0.01 * err3;
+        if deno <= 0.0 {
+            deno = 1.0;
+        }
+        h.abs() * err5 * (1.0 / (norm.n_norm * deno)).sqrt()
     }
-    let mut deno = err5 + 0.01 * err3;
-    if deno <= 0.0 {
-        deno = 1.0;
-    }
-    h.abs() * err5 * (1.0 / (norm.n_norm * deno)).sqrt()
 }

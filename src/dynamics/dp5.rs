@@ -12,7 +12,7 @@
 // Index loops mirror the published algorithm term by term.
 #![allow(clippy::needless_range_loop)]
 
-use super::tableau::{Norm, Row, Sum, Tableau};
+use super::tableau::{Norm, Pair, Row, Sum, Tableau, SLOTS};
 // The shared types where their callers have always found them.
 pub use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 
@@ -61,7 +61,7 @@ const END: usize = 6;
 
 /// Dormand–Prince 5(4): six stages, the 5th-order solution (whose derivative is the 7th
 /// stage), and the one row of `contd5` beyond the shared four.
-pub const TABLEAU: Tableau = Tableau {
+const TABLEAU: Tableau = Tableau {
     order: 5,
     c: &[C2, C3, C4, C5, 1.0],
     a: &[
@@ -86,46 +86,67 @@ pub const TABLEAU: Tableau = Tableau {
     )],
 };
 
-/// The scaled RMS norm of the embedded error h Σ (b − b̂)ⱼ kⱼ of a trial from `x` to
-/// `x_new` (stages in `k`, the end derivative included): ≤ 1 accepts. Each component is
-/// scaled by atol + rtol·max(|x|, |x_new|); the divisions two components at a time (the
-/// divisions of a pair are independent, one packed division), summed one by one in
-/// component order.
-pub(super) fn error_norm<const N: usize>(
-    k: &[[f64; N]],
+/// Dormand–Prince 5(4) for the driver ([`TABLEAU`] and its error estimate).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dp5;
+
+impl Pair for Dp5 {
+    const TABLEAU: Tableau = TABLEAU;
+
+    /// The scaled RMS norm of the embedded error h Σ (b − b̂)ⱼ kⱼ (the end derivative
+    /// included; the slope is not read). Each component is scaled by atol + rtol·max(|x|,
+    /// |x_new|); the divisions two components at a time (the divisions of a pair are
+    /// independent, one packed division), summed one by one in component order.
+    #[inline(always)]
+    fn error_norm<const N: usize>(
+        k: &[[f64; N]; SLOTS],
+        x: &[f64; N],
+        x_new: &[f64; N],
+        _slope: &[f64; N],
+        h: f64,
+        norm: &Norm,
+    ) -> f64 {
+        let mut sum = 0.0;
+        let mut i = 0;
+        while i + 1 < norm.n_err {
+            let ((e0, s0), (e1, s1)) = (
+                scaled(k, x, x_new, h, norm, i),
+                scaled(k, x, x_new, h, norm, i + 1),
+            );
+            let q = [e0 / s0, e1 / s1];
+            sum += q[0] * q[0];
+            sum += q[1] * q[1];
+            i += 2;
+        }
+        if i < norm.n_err {
+            let (e, sk) = scaled(k, x, x_new, h, norm, i);
+            sum += (e / sk) * (e / sk);
+        }
+        (sum / norm.n_norm).sqrt()
+    }
+}
+
+/// Component i's error h Σ (b − b̂)ⱼ kⱼ and its scale atol + rtol·max(|x|, |x_new|).
+#[inline(always)]
+fn scaled<const N: usize>(
+    k: &[[f64; N]; SLOTS],
     x: &[f64; N],
     x_new: &[f64; N],
     h: f64,
     norm: &Norm,
-) -> f64 {
-    let (atol, rtol) = (norm.atol, norm.rtol);
-    let scaled = |i: usize| {
-        let e = h
-            * (E1 * k[0][i]
-                + E3 * k[2][i]
-                + E4 * k[3][i]
-                + E5 * k[4][i]
-                + E6 * k[5][i]
-                + E7 * k[END][i]);
-        // The larger magnitude by one comparison (`f64::max`'s NaN rule is not needed: a
-        // NaN here makes the error NaN either way, and the step is rejected).
-        let (a, b) = (x[i].abs(), x_new[i].abs());
-        (e, atol + rtol * if a > b { a } else { b })
-    };
-    let mut sum = 0.0;
-    let mut i = 0;
-    while i + 1 < norm.n_err {
-        let ((e0, s0), (e1, s1)) = (scaled(i), scaled(i + 1));
-        let q = [e0 / s0, e1 / s1];
-        sum += q[0] * q[0];
-        sum += q[1] * q[1];
-        i += 2;
-    }
-    if i < norm.n_err {
-        let (e, sk) = scaled(i);
-        sum += (e / sk) * (e / sk);
-    }
-    (sum / norm.n_norm).sqrt()
+    i: usize,
+) -> (f64, f64) {
+    let e = h
+        * (E1 * k[0][i]
+            + E3 * k[2][i]
+            + E4 * k[3][i]
+            + E5 * k[4][i]
+            + E6 * k[5][i]
+            + E7 * k[END][i]);
+    // The larger magnitude by one comparison (`f64::max`'s NaN rule is not needed: a NaN
+    // here makes the error NaN either way, and the step is rejected).
+    let (a, b) = (x[i].abs(), x_new[i].abs());
+    (e, norm.atol + norm.rtol * if a > b { a } else { b })
 }
 
 #[cfg(test)]

@@ -20,14 +20,15 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::control::Control;
-use super::dop853;
-use super::dp5;
+use super::dop853::Dop853;
+use super::dp5::Dp5;
 use super::events::{
     crosses, enter_piece, look_ahead, past_crossing, traversed, MAX_EVENT_REFINEMENTS,
 };
 use super::system::{Forcing, Piece, System, ANY_PIECE};
 use super::tableau::{
-    combine, dense_coefficients, interpolate, Norm, Span, Tableau, CONT_ROWS, MAX_STAGES, SLOTS,
+    combine, dense_coefficients, interpolate, Norm, Pair, Span, Tableau, CONT_ROWS, MAX_STAGES,
+    SLOTS,
 };
 use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 pub use crate::config::IntegratorMethod as Method;
@@ -80,8 +81,8 @@ impl<const N: usize> Integrator<N> {
         n_err: usize,
     ) -> Self {
         let (tab, control) = match method {
-            Method::Dp5 => (&dp5::TABLEAU, Control::pi()),
-            Method::Dop853 => (&dop853::TABLEAU, Control::hairer()),
+            Method::Dp5 => (&Dp5::TABLEAU, Control::pi()),
+            Method::Dop853 => (&Dop853::TABLEAU, Control::hairer()),
         };
         let mut f = [0.0; N];
         sys.rhs(t0, x0, &mut f);
@@ -420,8 +421,7 @@ impl<const N: usize> Integrator<N> {
 
     /// One trial step of size h from the current point, every stage on `piece`: the stages go
     /// into `self.k`, the solution into `x_new`; returns the pair's scaled error norm (≤ 1
-    /// accepts). The forcing of every stage time is made first (the last stage and the end
-    /// derivative share t + h).
+    /// accepts).
     fn attempt<S: System<N>>(
         &mut self,
         sys: &S,
@@ -429,30 +429,58 @@ impl<const N: usize> Integrator<N> {
         piece: Piece,
         x_new: &mut [f64; N],
     ) -> f64 {
-        let (t, x, tab) = (self.t, &self.x, self.tab);
+        match self.method {
+            Method::Dp5 => self.trial::<Dp5, S>(sys, h, piece, x_new),
+            Method::Dop853 => self.trial::<Dop853, S>(sys, h, piece, x_new),
+        }
+    }
+
+    /// [`Self::attempt`] compiled for pair P, whose tableau is then a constant. The forcing
+    /// of every stage time is made first (the last stage and the end derivative share
+    /// t + h).
+    #[inline(always)]
+    fn trial<P: Pair, S: System<N>>(
+        &mut self,
+        sys: &S,
+        h: f64,
+        piece: Piece,
+        x_new: &mut [f64; N],
+    ) -> f64 {
+        let tab = &P::TABLEAU;
         let stages = tab.stages();
         let mut fc = [[0.0; 4]; MAX_STAGES - 1];
-        for (fc, c) in fc.iter_mut().zip(tab.c) {
-            *fc = sys.forcing(t + c * h);
+        for j in 0..tab.c.len() {
+            fc[j] = sys.forcing(self.t + tab.c[j] * h);
         }
         self.forcing_end = fc[stages - 2];
+        let tr = Trial {
+            sys,
+            t: self.t,
+            h,
+            x: &self.x,
+            piece,
+            fc: &fc,
+        };
         let k = &mut self.k;
         k[0] = self.f;
-        let (mut sum, mut y) = ([0.0; N], [0.0; N]);
-        for s in 1..stages {
-            let (done, next) = k.split_at_mut(s);
-            combine(x, h, done, &tab.a[s - 1], &mut sum, &mut y);
-            sys.rhs_on(t + tab.c[s - 1] * h, &fc[s - 1], piece, &y, &mut next[0]);
-        }
-        // `sum` is left holding the slope Σ b kᵢ (DOP853's 3rd-order estimate reads it)
-        combine(x, h, &k[..], &tab.b, &mut sum, x_new);
+        tr.stage::<P, 2>(k);
+        tr.stage::<P, 3>(k);
+        tr.stage::<P, 4>(k);
+        tr.stage::<P, 5>(k);
+        tr.stage::<P, 6>(k);
+        tr.stage::<P, 7>(k);
+        tr.stage::<P, 8>(k);
+        tr.stage::<P, 9>(k);
+        tr.stage::<P, 10>(k);
+        tr.stage::<P, 11>(k);
+        tr.stage::<P, 12>(k);
+        // `slope` is left holding Σ b kᵢ (DOP853's 3rd-order estimate reads it)
+        let mut slope = [0.0; N];
+        combine(tr.x, h, k, &tab.b, &mut slope, x_new);
         if tab.end_in_error {
-            sys.rhs_on(t + h, &self.forcing_end, piece, x_new, &mut k[stages]);
+            sys.rhs_on(tr.t + h, &self.forcing_end, piece, x_new, &mut k[stages]);
         }
-        match self.method {
-            Method::Dp5 => dp5::error_norm(&k[..], x, x_new, h, &self.norm),
-            Method::Dop853 => dop853::error_norm(&k[..], x, x_new, &sum, h, &self.norm),
-        }
+        P::error_norm(k, tr.x, x_new, &slope, h, &self.norm)
     }
 
     /// Make the dense output of the last accepted step unless made (DOP853: three more
@@ -510,6 +538,35 @@ impl<const N: usize> Integrator<N> {
             self.dense(sys, t, out, m);
         }
         Ok(())
+    }
+}
+
+/// What the stages of one trial share: the start (t, x), the step h, the piece every stage is
+/// evaluated on, and the forcing of the stage times 2, 3, …
+struct Trial<'a, S, const N: usize> {
+    sys: &'a S,
+    t: f64,
+    h: f64,
+    x: &'a [f64; N],
+    piece: Piece,
+    fc: &'a [Forcing; MAX_STAGES - 1],
+}
+
+impl<S: System<N>, const N: usize> Trial<'_, S, N> {
+    /// Stage J (J ≥ 2) of pair P, if P has it: its state from the stages before it, its
+    /// derivative into slot J − 1. J is a constant, so is the stage's row: its sum is
+    /// unrolled, the partial sums in registers.
+    #[inline(always)]
+    fn stage<P: Pair, const J: usize>(&self, k: &mut [[f64; N]; SLOTS]) {
+        let tab = &P::TABLEAU;
+        if J > tab.stages() {
+            return;
+        }
+        let (mut sum, mut y) = ([0.0; N], [0.0; N]);
+        combine(self.x, self.h, k, &tab.a[J - 2], &mut sum, &mut y);
+        let t = self.t + tab.c[J - 2] * self.h;
+        self.sys
+            .rhs_on(t, &self.fc[J - 2], self.piece, &y, &mut k[J - 1]);
     }
 }
 

@@ -3,7 +3,7 @@
 //! the one driver ([`super::integrator::Integrator`]) evaluates them with: a row's sum over
 //! the stages ([`combine`], [`row_sum`]), the continuous extension's coefficients
 //! ([`dense_coefficients`]) and its evaluation ([`interpolate`]). The two pairs' tableaux are
-//! [`super::dp5::TABLEAU`] and [`super::dop853::TABLEAU`].
+//! those of [`super::dp5::Dp5`] and [`super::dop853::Dop853`].
 //!
 //! Stage slots: stage j (from 1) is slot j − 1; the derivative at the step's end (the next
 //! step's first stage, FSAL) is the slot after the last stage; the extra stages of the
@@ -103,27 +103,70 @@ pub struct Norm {
     pub n_norm: f64,
 }
 
-/// Σ a kᵢ of `row` (not [`Sum::Scaled`]) into `sum`, component by component in the row's
-/// order.
+/// A pair the driver is compiled for: its [`Tableau`] as a constant (so that the compiler
+/// sees the terms of every row: each sum unrolled, its partial sums in registers) and its
+/// error estimate.
+pub trait Pair {
+    /// The coefficients.
+    const TABLEAU: Tableau;
+
+    /// The scaled error norm of a trial from `x` to `x_new` whose stages (and, where the
+    /// estimate reads it, end derivative) are in `k` and whose slope Σ b kᵢ is `slope`: ≤ 1
+    /// accepts.
+    fn error_norm<const N: usize>(
+        k: &[[f64; N]; SLOTS],
+        x: &[f64; N],
+        x_new: &[f64; N],
+        slope: &[f64; N],
+        h: f64,
+        norm: &Norm,
+    ) -> f64;
+}
+
+/// Components summed together in registers by [`row_sum`] and [`combine`].
+const LANES: usize = 4;
+
+/// Σ a kᵢ of `row` (not [`Sum::Scaled`]) over components `c..c + L`, in the row's order.
 #[inline(always)]
-pub fn row_sum<const N: usize>(k: &[[f64; N]], row: &Row, sum: &mut [f64; N]) {
+fn lanes_sum<const N: usize, const L: usize>(
+    k: &[[f64; N]; SLOTS],
+    row: &Row,
+    c: usize,
+) -> [f64; L] {
     let (first, rest) = row.terms.split_first().expect("a row has a term");
     let (j, a) = *first;
-    let kj = &k[j];
+    let kj = &k[j][c..c + L];
+    let mut acc = [0.0; L];
     if row.sum == Sum::FromZero {
-        for i in 0..N {
-            sum[i] = 0.0 + a * kj[i];
+        for l in 0..L {
+            acc[l] = 0.0 + a * kj[l];
         }
     } else {
-        for i in 0..N {
-            sum[i] = a * kj[i];
+        for l in 0..L {
+            acc[l] = a * kj[l];
         }
     }
     for &(j, a) in rest {
-        let kj = &k[j];
-        for i in 0..N {
-            sum[i] += a * kj[i];
+        let kj = &k[j][c..c + L];
+        for l in 0..L {
+            acc[l] += a * kj[l];
         }
+    }
+    acc
+}
+
+/// Σ a kᵢ of `row` (not [`Sum::Scaled`]) into `sum`, each component in the row's order
+/// ([`LANES`] components at a time, their partial sums in registers).
+#[inline(always)]
+pub fn row_sum<const N: usize>(k: &[[f64; N]; SLOTS], row: &Row, sum: &mut [f64; N]) {
+    let mut c = 0;
+    while c + LANES <= N {
+        sum[c..c + LANES].copy_from_slice(&lanes_sum::<N, LANES>(k, row, c));
+        c += LANES;
+    }
+    while c < N {
+        sum[c] = lanes_sum::<N, 1>(k, row, c)[0];
+        c += 1;
     }
 }
 
@@ -132,7 +175,7 @@ pub fn row_sum<const N: usize>(k: &[[f64; N]], row: &Row, sum: &mut [f64; N]) {
 pub fn combine<const N: usize>(
     x: &[f64; N],
     h: f64,
-    k: &[[f64; N]],
+    k: &[[f64; N]; SLOTS],
     row: &Row,
     sum: &mut [f64; N],
     y: &mut [f64; N],
@@ -145,9 +188,20 @@ pub fn combine<const N: usize>(
         }
         return;
     }
-    row_sum(k, row, sum);
-    for i in 0..N {
-        y[i] = x[i] + h * sum[i];
+    let mut c = 0;
+    while c + LANES <= N {
+        let acc = lanes_sum::<N, LANES>(k, row, c);
+        for l in 0..LANES {
+            y[c + l] = x[c + l] + h * acc[l];
+        }
+        sum[c..c + LANES].copy_from_slice(&acc);
+        c += LANES;
+    }
+    while c < N {
+        let v = lanes_sum::<N, 1>(k, row, c)[0];
+        y[c] = x[c] + h * v;
+        sum[c] = v;
+        c += 1;
     }
 }
 
@@ -178,10 +232,9 @@ pub fn dense_coefficients<S: System<N>, const N: usize>(
     let end = tab.stages();
     let (mut sum, mut y) = ([0.0; N], [0.0; N]);
     for (e, (c, row)) in tab.dense_stages.iter().enumerate() {
-        let (done, next) = k.split_at_mut(end + 1 + e);
-        combine(x0, h, done, row, &mut sum, &mut y);
+        combine(x0, h, k, row, &mut sum, &mut y);
         let t = t0 + c * h;
-        sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut next[0]);
+        sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut k[end + 1 + e]);
     }
     for i in 0..N {
         let ydiff = x1[i] - x0[i];
