@@ -1,4 +1,4 @@
-//! The step-size controllers of the two Runge–Kutta pairs of MODEL.md §9, each exactly as its
+//! The step-size controllers of the two Runge–Kutta pairs of model §9, each exactly as its
 //! pair's code has it (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4): DOPRI5's PI
 //! control for [`super::dp5`], DOP853's for [`super::dop853`]. The driver
 //! ([`super::integrator`]) asks one for the next step after an accepted or a rejected trial.

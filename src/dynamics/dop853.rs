@@ -3,7 +3,7 @@
 //! its tableau, the blend of its 5th- and 3rd-order embedded error estimates and its
 //! 7th-order continuous extension (its step-size control is in [`super::control`]) — the
 //! default integrator (`dynamics.integrator.method = "dop853"`; [`super::dp5`] is the
-//! other) of MODEL.md §9.
+//! other) of model §9.
 //! Poincaré points, the kink events and the stages on their step's piece are the driver's,
 //! the same for both pairs. (On one piece an 8th-order step is smooth: the stage states of a
 //! step that ends just past a kink reach beyond it, and on the other side's formula they gave

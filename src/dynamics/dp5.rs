@@ -2,7 +2,7 @@
 //! tableau of Dormand & Prince (1980) with FSAL, the 4th-order continuous extension of
 //! Hairer's `contd5` and the embedded error estimate (Hairer, Nørsett & Wanner, *Solving
 //! ODEs I*, §II.4–II.6, code DOPRI5; its PI step-size control is in [`super::control`]): the
-//! `dynamics.integrator.method = "dp5"` integrator of MODEL.md §9. What the two pairs share —
+//! `dynamics.integrator.method = "dp5"` integrator of model §9. What the two pairs share —
 //! the step loop, the kink events, the stages on their step's piece, dense output on demand —
 //! is the driver's.
 //!

@@ -1,4 +1,4 @@
-//! The one step-control loop of the explicit Runge–Kutta pairs of MODEL.md §9: DP5
+//! The one step-control loop of the explicit Runge–Kutta pairs of model §9: DP5
 //! ([`super::dp5`]) or DOP853 ([`super::dop853`]), chosen by `dynamics.integrator.method`,
 //! each its coefficient data ([`super::tableau::Tableau`]), its error estimate and its
 //! step-size controller; everything else is one code for both. So the transient, the record,

@@ -1,4 +1,4 @@
-//! An explicit embedded Runge–Kutta pair of MODEL.md §9 as coefficient data — its nodes, its
+//! An explicit embedded Runge–Kutta pair of model §9 as coefficient data — its nodes, its
 //! stage rows, its solution row and its continuous extension ([`Tableau`]) — and the kernels
 //! the one driver ([`super::integrator::Integrator`]) evaluates them with: a row's sum over
 //! the stages ([`combine`], [`row_sum`]), the continuous extension's coefficients

@@ -1,4 +1,4 @@
-//! What every integration of MODEL.md §9 takes and returns, whichever Runge–Kutta pair
+//! What every integration of model §9 takes and returns, whichever Runge–Kutta pair
 //! ([`super::integrator::Integrator`]) runs it: the tolerances and limits, the step counts,
 //! and why an integration stopped.
 

@@ -1,4 +1,4 @@
-//! Lubricant and solid properties of MODEL.md §4, in SI units: the Roelands viscosity with
+//! Lubricant and solid properties of model §4, in SI units: the Roelands viscosity with
 //! Houpert's temperature term (p in Pa, T in K)
 //!
 //! η(p, T) = η0 exp{(ln η0 + 9.67)[−1 + (1 + 5.1e-9 p)^Z ((T − 138)/(T0 − 138))^(−S0)]},
@@ -7,7 +7,7 @@
 //!
 //! ρ(p, T) = ρ0 [1 + 0.6e-9 p/(1 + 1.7e-9 p) − 0.00065 (T − T0)],
 //!
-//! and the pressure derivatives ∂ln η/∂p, ∂ρ/∂p that the Newton solver of `line.rs` needs.
+//! and the pressure derivatives ∂ln η/∂p, ∂ρ/∂p that the Newton solver of `line/reynolds.rs` needs.
 //! Every number above is a `[lubricant]` key ([`LubricantConfig`]); the solids' conduction
 //! properties come from `[solids]`.
 
@@ -254,7 +254,7 @@ mod tests {
 
     #[test]
     fn viscosity_matches_the_printed_law_at_one_gigapascal() {
-        // Direct evaluation of MODEL.md §4 at p = 1 GPa, T = 350 K with Z = 0.68, S0 = 1.1.
+        // Direct evaluation of model §4 at p = 1 GPa, T = 350 K with Z = 0.68, S0 = 1.1.
         let l = study();
         let lnk = 0.08f64.ln() + 9.67;
         let expect = 0.08
