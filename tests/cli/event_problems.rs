@@ -13,9 +13,9 @@
 //!   Ω, and one that collapses onto a P-4 orbit.
 
 use gearsweep::dynamics::classify::{classify, detect_period};
-use gearsweep::dynamics::dp5::{Dp5, Tolerances};
 use gearsweep::dynamics::floquet::{eigenvalues, fundamental_matrix};
-use gearsweep::dynamics::integrator::Method;
+use gearsweep::dynamics::integrator::{Integrator, Method};
+use gearsweep::dynamics::Tolerances;
 use gearsweep::dynamics::{OrbitClass, System};
 use gearsweep::report::refine::Probe;
 use gearsweep::report::series::{BranchKind, Point, Series};
@@ -191,7 +191,7 @@ impl Probe for Duffing {
         let sys = DuffingRhs { d: *self, omega };
         let period = TAU / omega;
         let x0 = [start[0], start[1]];
-        let mut dp = Dp5::new(&sys, 0.0, &x0, DUFFING_TOL, 2);
+        let mut dp = Integrator::new(Method::Dp5, &sys, 0.0, &x0, DUFFING_TOL, 2);
         let mut x = x0;
         let mut k = 0u64;
         let mut prev = x0;
