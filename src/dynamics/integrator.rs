@@ -68,6 +68,8 @@ pub struct Integrator<const N: usize> {
     piece: Option<Piece>,
     /// The piece the last accepted step was evaluated on (its dense output's extra stages).
     last_piece: Piece,
+    /// Whether steps run the AVX build of the step ([`Self::step`]; x86-64 CPUs that have it).
+    wide: bool,
 }
 
 impl<const N: usize> Integrator<N> {
@@ -115,6 +117,7 @@ impl<const N: usize> Integrator<N> {
             g_now: None,
             piece: None,
             last_piece: ANY_PIECE,
+            wide: wide_available(),
         };
         me.h = me.initial_step(sys);
         me
@@ -261,6 +264,26 @@ impl<const N: usize> Integrator<N> {
 
     /// Take one accepted step (retrying rejected ones internally).
     pub fn step<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only where the CPU was found to have AVX (`new`).
+            return unsafe { self.step_avx(sys) };
+        }
+        self.step_here(sys)
+    }
+
+    /// [`Self::step`] compiled for AVX (256-bit registers: four components of a stage's sum
+    /// per instruction, where SSE2 holds two). The same operations in the same order, no
+    /// fused multiply-add: bit for bit the results of the portable code.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn step_avx<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
+        self.step_here(sys)
+    }
+
+    /// [`Self::step`] for the instruction set it is compiled in.
+    #[inline(always)]
+    fn step_here<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
         let mut resume: Option<f64> = None;
         let mut refinements = 0;
         let (g_start, piece) = if self.events {
@@ -386,6 +409,7 @@ impl<const N: usize> Integrator<N> {
 
     /// Take the trial of size h evaluated on `piece`, ending on `end_piece` (the piece of the
     /// next step's first stage; both [`ANY_PIECE`] without events).
+    #[inline(always)]
     fn accept<S: System<N>>(
         &mut self,
         sys: &S,
@@ -422,6 +446,7 @@ impl<const N: usize> Integrator<N> {
     /// One trial step of size h from the current point, every stage on `piece`: the stages go
     /// into `self.k`, the solution into `x_new`; returns the pair's scaled error norm (≤ 1
     /// accepts).
+    #[inline(always)]
     fn attempt<S: System<N>>(
         &mut self,
         sys: &S,
@@ -489,6 +514,25 @@ impl<const N: usize> Integrator<N> {
         if self.dense_ready || self.h_last == 0.0 {
             return;
         }
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only where the CPU was found to have AVX (`new`).
+            unsafe { self.make_dense_avx(sys) };
+            return;
+        }
+        self.make_dense(sys);
+    }
+
+    /// [`Self::make_dense`] compiled for AVX, as [`Self::step_avx`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn make_dense_avx<S: System<N>>(&mut self, sys: &S) {
+        self.make_dense(sys);
+    }
+
+    /// The continuous extension of the last accepted step into `cont`.
+    #[inline(always)]
+    fn make_dense<S: System<N>>(&mut self, sys: &S) {
         let span = Span {
             t0: self.t_old,
             x0: &self.x_old,
@@ -538,6 +582,18 @@ impl<const N: usize> Integrator<N> {
             self.dense(sys, t, out, m);
         }
         Ok(())
+    }
+}
+
+/// Whether this CPU runs the AVX build of a step (always false off x86-64).
+fn wide_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 

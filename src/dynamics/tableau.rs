@@ -220,6 +220,7 @@ pub struct Span<'a, const N: usize> {
 
 /// The continuous extension of the step `span` whose stages and end derivative are in `k`:
 /// its extra stages (evaluated on `piece`) into their slots of `k`, its rows into `cont`.
+#[inline(always)]
 pub fn dense_coefficients<S: System<N>, const N: usize>(
     tab: &Tableau,
     sys: &S,
