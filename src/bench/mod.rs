@@ -10,7 +10,9 @@
 //!   per second, and the cost per forcing period at Poincaré-point accuracy 1e-8 and 1e-10
 //!   (the loosest tolerance of a ladder whose Poincaré points over 50 periods stay within it
 //!   of a 1e-13 reference), beside a lean fixed-step RK4 loop with tabulated forcing held to
-//!   the same accuracy (its own step count), all in one run.
+//!   the same accuracy (its own step count), all in one run; and where a step's ns go: each
+//!   part of a trial (forcing, right-hand sides, stage sums, error norm) timed on its own, the
+//!   rest of the step what they leave.
 //! - `orbit`: the cost of one Ω at the default settings, for a few Ω.
 //! - `tehl`: one thermal line-contact solve at the study's 3-2 point load and radius, SR 0.5,
 //!   from 2.65 to 50 m/s, cold (Hertzian start) and warm (from the solve at the next lower
@@ -29,7 +31,8 @@
 
 use crate::dynamics::floquet::eigenvalues;
 use crate::dynamics::harness::{
-    mathieu_boundary, multiplier_error, poincare_error, rk4_periods, run_periods,
+    mathieu_boundary, multiplier_error, poincare_error, rk4_periods, run_periods, with_tangent,
+    Part, TrialParts,
 };
 use crate::dynamics::lyapunov::{benettin_two_trajectory, tangent_lle, LleSchedule};
 use crate::dynamics::reference::{self, gear_seed, GEAR_P1_OMEGA};
@@ -197,6 +200,38 @@ impl Rung {
     }
 }
 
+/// Where the ns of a step of `rung` go: each part of a trial timed on its own
+/// ([`TrialParts`]), the rest of the step (step control, event checks, copies, dense output)
+/// what they leave.
+fn step_parts(
+    sys: &crate::dynamics::model::Forced,
+    method: Method,
+    x0: &[f64; 10],
+    rung: &Rung,
+) -> String {
+    const REPS: usize = 1000;
+    let h = std::f64::consts::TAU / sys.omega() / rung.total;
+    let mut parts = TrialParts::new(sys, method, 0.0, &with_tangent(x0), h);
+    let step = rung.ns_per_step();
+    let mut line = format!("  {:>6}: a step's {step:.0} ns:", method.name());
+    let mut rest = step;
+    for part in Part::ALL {
+        let ns = time_per_call(0.05, || {
+            for _ in 0..REPS {
+                std::hint::black_box(parts.run(part));
+            }
+        }) * 1e9
+            / REPS as f64;
+        rest -= ns;
+        line += &format!(" {} {ns:.0} ({:.0}%),", part.name(), 100.0 * ns / step);
+    }
+    line += &format!(
+        " the rest (step control, events, copies, dense output) {rest:.0} ({:.0}%)",
+        100.0 * rest / step
+    );
+    line
+}
+
 fn dynamics() -> anyhow::Result<()> {
     let (model, cfg, x0) = seed("")?;
     let omega = GEAR_P1_OMEGA;
@@ -323,6 +358,11 @@ fn dynamics() -> anyhow::Result<()> {
                     }
                 }
                 None => println!("  {:>6}: the ladder does not reach it", method.name()),
+            }
+        }
+        for (method, list) in &rungs {
+            if let Some(r) = list.iter().find(|r| r.err <= target) {
+                println!("{}", step_parts(&sys, *method, &x0, r));
             }
         }
         if let Some(Some(r)) = rk4.get(a) {

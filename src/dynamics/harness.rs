@@ -1,16 +1,20 @@
 //! Measurement harness shared by `gearsweep bench` and `benches/dynamics.rs`: integrate the
 //! gear model with its tangent vector period by period (DP5 or DOP853, or a lean fixed-step RK4
-//! loop with tabulated forcing as the yardstick), compare Poincaré points, and locate the Mathieu stability
+//! loop with tabulated forcing as the yardstick), time the parts of one trial step on their own
+//! ([`TrialParts`]), compare Poincaré points, and locate the Mathieu stability
 //! boundaries. The numbers these produce are the "Speed" and "Reference problems" of docs/dynamics.md
 //! figures (model §9–10); the problems themselves live in [`super::reference`].
 
+use super::dop853::Dop853;
+use super::dp5::Dp5;
 use super::forcing::Excitation;
 use super::integrator::{Integrator, Method};
 use super::lyapunov::renormalise;
 use super::model::{Forced, Model};
 use super::poincare::section_tau;
 use super::reference::{monodromy2, Mathieu, MATHIEU_PERIOD};
-use super::system::System;
+use super::system::{Forcing, System};
+use super::tableau::{combine, Norm, Pair, MAX_STAGES, SLOTS};
 use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 use nalgebra::allocator::Allocator;
 use nalgebra::linalg::balancing::balance_parlett_reinsch;
@@ -61,6 +65,133 @@ pub fn run_periods(
         sections,
         steps: dp.counts(),
     })
+}
+
+/// A part of one trial step of an embedded pair, for [`TrialParts`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// The forcing at the stage times 2…s.
+    Forcing,
+    /// The right-hand side of stages 2…s and of the end derivative.
+    Rhs,
+    /// The stage states x + h Σ a kᵢ of stages 2…s and the solution x + h Σ b kᵢ.
+    StageSums,
+    /// The pair's error norm.
+    ErrorNorm,
+}
+
+impl Part {
+    /// Every part, in the order a trial does them.
+    pub const ALL: [Part; 4] = [Part::Forcing, Part::Rhs, Part::StageSums, Part::ErrorNorm];
+
+    /// What `gearsweep bench` calls it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Forcing => "forcing",
+            Part::Rhs => "rhs",
+            Part::StageSums => "stage sums",
+            Part::ErrorNorm => "error norm",
+        }
+    }
+}
+
+/// The parts of a trial step of DP5 or DOP853 on the gear model with its tangent vector,
+/// each on its own ([`TrialParts::run`]), on the data of a real step: what `gearsweep bench
+/// --section dynamics` times to say where the nanoseconds of a step go. Each part runs as
+/// [`Integrator::step`] runs it (the AVX build where the CPU has it), the rest of a step —
+/// step control, event checks, copies, dense output — is what the parts leave.
+#[derive(Debug, Clone)]
+pub struct TrialParts<'a> {
+    sys: &'a Forced<'a>,
+    method: Method,
+    t: f64,
+    h: f64,
+    x: [f64; 20],
+    y: [f64; 20],
+    k: [[f64; 20]; SLOTS],
+    fc: [Forcing; MAX_STAGES - 1],
+    norm: Norm,
+}
+
+impl<'a> TrialParts<'a> {
+    /// The parts of a step of size h from (t, x) (its stages: the derivative at x).
+    pub fn new(sys: &'a Forced<'a>, method: Method, t: f64, x: &[f64; 20], h: f64) -> Self {
+        let mut f = [0.0; 20];
+        System::<20>::rhs(sys, t, x, &mut f);
+        let fc = [System::<20>::forcing(sys, t); MAX_STAGES - 1];
+        TrialParts {
+            sys,
+            method,
+            t,
+            h,
+            x: *x,
+            y: *x,
+            k: [f; SLOTS],
+            fc,
+            norm: Norm {
+                atol: 1e-9,
+                rtol: 1e-8,
+                n_err: 10,
+                n_norm: 10.0,
+            },
+        }
+    }
+
+    /// One trial's worth of `part`; returns a number that depends on all of it.
+    pub fn run(&mut self, part: Part) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU was just found to have AVX.
+            return unsafe { self.run_avx(part) };
+        }
+        self.run_here(part)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn run_avx(&mut self, part: Part) -> f64 {
+        self.run_here(part)
+    }
+
+    #[inline(always)]
+    fn run_here(&mut self, part: Part) -> f64 {
+        match self.method {
+            Method::Dp5 => self.run_pair::<Dp5>(part),
+            Method::Dop853 => self.run_pair::<Dop853>(part),
+        }
+    }
+
+    #[inline(always)]
+    fn run_pair<P: Pair>(&mut self, part: Part) -> f64 {
+        let tab = &P::TABLEAU;
+        let (t, h) = (self.t, self.h);
+        match part {
+            Part::Forcing => {
+                for (j, c) in tab.c.iter().enumerate() {
+                    self.fc[j] = System::<20>::forcing(self.sys, t + c * h);
+                }
+                self.fc[tab.c.len() - 1][0]
+            }
+            Part::Rhs => {
+                for j in 1..=tab.stages() {
+                    let (fc, y) = (&self.fc[(j - 1).min(tab.c.len() - 1)], &self.x);
+                    let piece = super::model::DRIVE;
+                    System::<20>::rhs_on(self.sys, t, fc, piece, y, &mut self.k[j]);
+                }
+                self.k[tab.stages()][0]
+            }
+            Part::StageSums => {
+                let mut sum = [0.0; 20];
+                for row in tab.a.iter().chain(std::iter::once(&tab.b)) {
+                    combine(&self.x, h, &self.k, row, &mut sum, &mut self.y);
+                    // each stage's state is read (by its right-hand side in a step)
+                    std::hint::black_box(&mut self.y);
+                }
+                self.y[0] + sum[0]
+            }
+            Part::ErrorNorm => P::error_norm(&self.k, &self.x, &self.y, &self.y, h, &self.norm),
+        }
+    }
 }
 
 /// One classical RK4 step of size h with the forcing at its start, midpoint and end given.
