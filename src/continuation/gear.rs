@@ -71,7 +71,9 @@ pub fn key_value(cfg: &DynamicsConfig, key: &str) -> Option<f64> {
     })
 }
 
-fn set_key(cfg: &mut DynamicsConfig, key: &str, v: f64) {
+/// Set a parameter key's value in a `[dynamics]` table (a key not in [`PARAMETER_KEYS`]
+/// changes nothing).
+pub fn set_key(cfg: &mut DynamicsConfig, key: &str, v: f64) {
     match key {
         "dynamics.f_a" => cfg.f_a = v,
         "dynamics.f_m" => cfg.f_m = v,

@@ -23,6 +23,9 @@
 //! multipliers e^{(−c̄/2 ± i√(k̄_s − c̄²/4)) T} are neither unknowns nor test-function
 //! entries. Stability, test functions and labels use the coupled multipliers only.
 //!
+//! [`boundaries`]: the two-parameter boundary curves and their codimension-2 points
+//! (model §14).
+//!
 //! Files: [`family`] (what a continued system provides, the orbit scan), [`gear`] (the gear
 //! model), [`newton`] (shooting, the bordered corrector), [`branch`] (pseudo-arclength, test
 //! functions, location), [`switch`] (period-doubling switching, cascades), [`shot`] (a shot
@@ -31,6 +34,7 @@
 //! uses), [`run`] (`gearsweep continue` as a call), [`reference`] (the Duffing oscillator and
 //! harmonic balance).
 
+pub mod boundaries;
 pub mod branch;
 pub mod family;
 pub mod gear;

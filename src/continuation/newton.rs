@@ -99,12 +99,12 @@ pub struct Converged {
     pub steps: StepCounts,
 }
 
-fn norm_inf(v: &[f64]) -> f64 {
+pub(super) fn norm_inf(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
 /// Solve A z = b, refusing a matrix whose reciprocal condition number is below `singular`.
-fn solve(a: DMatrix<f64>, b: DVector<f64>, singular: f64) -> Result<DVector<f64>, f64> {
+pub(super) fn solve(a: DMatrix<f64>, b: DVector<f64>, singular: f64) -> Result<DVector<f64>, f64> {
     let sv = a.clone().singular_values();
     let (lo, hi) = sv
         .iter()
@@ -118,7 +118,7 @@ fn solve(a: DMatrix<f64>, b: DVector<f64>, singular: f64) -> Result<DVector<f64>
 
 /// Apply a Newton correction `d` to `y`, scaled down to at most `max_correction` ·
 /// max(1, ‖y‖∞); true when the correction was below the convergence tolerance.
-fn update(y: &mut [f64], d: &DVector<f64>, s: &NewtonSettings) -> bool {
+pub(super) fn update(y: &mut [f64], d: &DVector<f64>, s: &NewtonSettings) -> bool {
     let scale = norm_inf(y).max(1.0);
     let size = d.amax();
     let damp = (s.max_correction * scale / size).min(1.0);
@@ -129,7 +129,7 @@ fn update(y: &mut [f64], d: &DVector<f64>, s: &NewtonSettings) -> bool {
 }
 
 /// The singular-Jacobian error at λ.
-fn singular(name: &str, lambda: f64) -> impl Fn(f64) -> NewtonError + '_ {
+pub(super) fn singular(name: &str, lambda: f64) -> impl Fn(f64) -> NewtonError + '_ {
     move |rcond| NewtonError::SingularJacobian {
         name: name.to_string(),
         lambda,

@@ -408,3 +408,50 @@ fn write_reference_list(
 fn split(p: &str) -> (&str, &str) {
     p.rsplit_once('/').unwrap_or(("", p))
 }
+
+/// The values of a named dimension of a file with a layout of its own ([`attach_named`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Coordinate {
+    /// Integer index 0…n−1.
+    Index(usize),
+    /// Text labels.
+    Text(Vec<String>),
+}
+
+/// Write the named dimensions `coords` (a coordinate dataset each, at the root) of a file
+/// whose datasets are all written, and attach each of `datasets` to the dimensions listed
+/// with it, in order (netCDF-4 conventions, as [`attach_all`] does for `results.h5`).
+pub fn attach_named(
+    file: &hdf5::File,
+    coords: &[(&str, Coordinate)],
+    datasets: &[(&str, &[&str])],
+    path: &Path,
+) -> Result<(), IoError> {
+    let scales: Vec<Scale> = coords
+        .iter()
+        .map(|(name, c)| {
+            scale(
+                name,
+                match c {
+                    Coordinate::Index(n) => Coord::Index(*n),
+                    Coordinate::Text(t) => Coord::Text(t.clone()),
+                },
+            )
+        })
+        .collect();
+    for s in &scales {
+        write_coord(file, s, path)?;
+        mark_scale(file, &s.path, path)?;
+    }
+    let attached: Attachments = datasets
+        .iter()
+        .map(|(ds, dims)| (ds.to_string(), dims.iter().map(|d| d.to_string()).collect()))
+        .collect();
+    for (ds, dims) in &attached {
+        write_dimension_list(file, ds, dims, path)?;
+    }
+    for s in &scales {
+        write_reference_list(file, &s.path, &attached, path)?;
+    }
+    Ok(())
+}

@@ -12,6 +12,7 @@
 //! and `mesh`, whose result types it stores.
 
 pub mod basins;
+pub mod boundaries;
 pub mod chunk;
 pub mod columns;
 pub mod continuation;

@@ -8,6 +8,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod boundaries;
 mod chain;
 mod continuation;
 mod orbit_gear;

@@ -1,0 +1,140 @@
+//! The gear model over a plane (Ω, μ) of model §14: μ one of the `[dynamics]` keys the model
+//! reads directly ([`PARAMETER_KEYS`]). A point of the plane is the one-parameter family in Ω
+//! of [`GearFamily`] with the key set to μ, so every flow, monodromy and orbit scan is the one
+//! the one-parameter continuation uses at that μ (model §11).
+//!
+//! The curves are continued in z = (x, Ω, u) with u = μ / `scale`, `scale` the window's
+//! key range over its Ω range, so that an arclength step moves as far across the window in
+//! either direction.
+
+use crate::config::DynamicsConfig;
+use crate::continuation::family::{Family, Flow, FlowError, Measures};
+use crate::continuation::gear::{set_key, GearFamily, Parameter, PARAMETER_KEYS};
+use crate::mesh::Coefficients;
+
+/// The rectangle of the plane a map covers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// Ω from, to.
+    pub omega: (f64, f64),
+    /// The key's value from, to.
+    pub value: (f64, f64),
+}
+
+impl Window {
+    /// Whether (Ω, μ) lies inside (edges included).
+    pub fn contains(&self, omega: f64, value: f64) -> bool {
+        (self.omega.0..=self.omega.1).contains(&omega)
+            && (self.value.0..=self.value.1).contains(&value)
+    }
+
+    /// The signed distances of (Ω, μ) inside the four edges (Ω − A, B − Ω, μ − LO, HI − μ):
+    /// all non-negative inside.
+    pub fn margins(&self, omega: f64, value: f64) -> [f64; 4] {
+        [
+            omega - self.omega.0,
+            self.omega.1 - omega,
+            value - self.value.0,
+            self.value.1 - value,
+        ]
+    }
+}
+
+/// The gear model over (Ω, μ).
+#[derive(Debug, Clone)]
+pub struct Plane {
+    coefficients: Coefficients,
+    base: DynamicsConfig,
+    key: String,
+    scale: f64,
+}
+
+impl Plane {
+    /// The plane of `key` (one of [`PARAMETER_KEYS`], else `Err` with the list) over Ω, for the
+    /// grid point with `coefficients` and `[dynamics]` table `cfg`, with μ = `scale` · u.
+    pub fn new(
+        coefficients: &Coefficients,
+        cfg: &DynamicsConfig,
+        key: &str,
+        scale: f64,
+    ) -> Result<Plane, String> {
+        if !PARAMETER_KEYS.contains(&key) {
+            return Err(format!(
+                "--param {key}: boundaries are continued in one of {}",
+                PARAMETER_KEYS.join(", ")
+            ));
+        }
+        Ok(Plane {
+            coefficients: coefficients.clone(),
+            base: cfg.clone(),
+            key: key.to_string(),
+            scale,
+        })
+    }
+
+    /// The grid point's coefficients.
+    pub fn coefficients(&self) -> &Coefficients {
+        &self.coefficients
+    }
+
+    /// The dotted key μ stands for.
+    pub fn key(&self) -> &str {
+        &self.key
+    }
+
+    /// μ per unit of the continued coordinate u.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The `[dynamics]` table with the key at μ.
+    pub fn config(&self, mu: f64) -> DynamicsConfig {
+        let mut cfg = self.base.clone();
+        set_key(&mut cfg, &self.key, mu);
+        cfg
+    }
+
+    /// The one-parameter family in Ω at μ (refused when the table does not validate).
+    pub fn at(&self, mu: f64) -> Result<GearFamily, FlowError> {
+        let cfg = self.config(mu);
+        cfg.validate().map_err(|inv| FlowError::Parameter {
+            name: self.key.clone(),
+            lambda: mu,
+            message: inv.message,
+        })?;
+        Ok(GearFamily::new(&self.coefficients, &cfg, Parameter::Omega))
+    }
+
+    /// The shooting dimension (4 for the 5-DOF model, 2 for the 1-DOF).
+    pub fn dim(&self) -> usize {
+        GearFamily::new(&self.coefficients, &self.base, Parameter::Omega).dim()
+    }
+
+    /// P^N(x) at (Ω, μ), with the monodromy when `jacobian`.
+    pub fn flow(
+        &self,
+        omega: f64,
+        mu: f64,
+        x: &[f64],
+        periods: u32,
+        jacobian: bool,
+    ) -> Result<Flow, FlowError> {
+        self.at(mu)?.flow(omega, x, periods, jacobian)
+    }
+
+    /// The measures of the orbit through x at (Ω, μ).
+    pub fn measures(
+        &self,
+        omega: f64,
+        mu: f64,
+        x: &[f64],
+        periods: u32,
+    ) -> Result<Measures, FlowError> {
+        self.at(mu)?.measures(omega, x, periods)
+    }
+
+    /// The model's full state of a shooting state.
+    pub fn full_state(&self, x: &[f64]) -> [f64; 10] {
+        GearFamily::new(&self.coefficients, &self.base, Parameter::Omega).full_state(x)
+    }
+}
