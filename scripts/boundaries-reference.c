@@ -13,7 +13,7 @@
  * (n = 0 when the points never repeated).
  *
  * usage: boundaries-reference KEY "V1 V2 ..." A B DOMEGA STEPS_PER_PERIOD PARAMS_FILE
- * PARAMS_FILE: lines "name value": f_a f_m zeta_m support_stiffness support_damping mu_p mu_g
+ * PARAMS_FILE: lines "name value" (# starts a comment line): f_a f_m zeta_m support_stiffness support_damping mu_p mu_g
  * tan_beta_b kbar_a0, and kbar_a N / kbar_b N lines (harmonic N from 1).  */
 #include <math.h>
 #include <stdio.h>
@@ -135,6 +135,11 @@ static void read_params(const char *path, Par *P) {
     int n;
     memset(P, 0, sizeof *P);
     while (fscanf(f, "%63s", name) == 1) {
+        if (name[0] == '#') {
+            int c;
+            while ((c = fgetc(f)) != EOF && c != '\n') continue;
+            continue;
+        }
         if (!strcmp(name, "kbar_a") || !strcmp(name, "kbar_b")) {
             if (fscanf(f, "%d %lf", &n, &v) != 2 || n < 1 || n > NH) exit(2);
             (name[5] == 'a' ? P->a : P->b)[n] = v;

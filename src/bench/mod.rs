@@ -25,6 +25,8 @@
 //!   with the load step and without (`tehl.point.load_step`): cycles, work units, the best
 //!   of three wall times and its ratio to 129 nodes, h_c and h_min.
 //! - `plot`: drawing a bifurcation figure of 10⁶ Poincaré points (4000 Ω × 250 points).
+//! - `boundaries`: the operating map's curves against the brute-force grid that would locate
+//!   the same boundaries (steps of 1e-3 in Ω, 0.005 in f_m), in integrator steps.
 //! - `reference`: the reference problems' results (Lorenz, Ueda–Duffing, Floquet, Mathieu).
 
 use crate::dynamics::floquet::eigenvalues;
@@ -37,6 +39,7 @@ use crate::dynamics::{run_orbit, Method, Model, OrbitSettings, Tolerances};
 use anyhow::{anyhow, bail};
 use std::time::Instant;
 
+mod boundaries;
 mod scale;
 
 /// A benchmark section: name, one line on what it measures, and the function.
@@ -81,6 +84,11 @@ pub const SECTIONS: &[Section] = &[
         about:
             "cost per point of a continued P-1 branch; the Duffing folds against harmonic balance",
         run: continuation,
+    },
+    Section {
+        name: "boundaries",
+        about: "the operating map's curves (Omega 0.5-0.8 x f_m 0.01-0.12) against the brute-force grid locating them to 1e-3 x 0.005, in integrator steps",
+        run: boundaries::run,
     },
     Section {
         name: "shooting",

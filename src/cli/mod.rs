@@ -3,6 +3,7 @@
 
 mod basins;
 mod bench;
+mod boundaries;
 mod chain;
 mod continue_;
 mod mesh;
@@ -70,6 +71,8 @@ pub enum Command {
     Orbit(orbit::OrbitArgs),
     /// The coexisting attractors of one Ω and their basins over the `[basins]` initial conditions.
     Basins(basins::BasinsArgs),
+    /// Every regime's boundary as a curve in (Ω, a [dynamics] key), with its codim-2 points.
+    Boundaries(boundaries::BoundariesArgs),
     /// Measure the engine's speed and accuracy on this machine (`--section NAME`; all by default).
     Bench(bench::BenchArgs),
     /// Thermal EHL: `tehl line` solves one line contact (model §5).
@@ -197,6 +200,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Chain(args) => chain::run(&args),
         Command::Orbit(args) => orbit::run(&args),
         Command::Basins(args) => basins::run(&args),
+        Command::Boundaries(args) => boundaries::run(&args),
         Command::Continue(args) => continue_::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Tehl(args) => tehl::run(&args),

@@ -119,7 +119,7 @@ fn point_columns(curves: &[Curve]) -> Vec<Column> {
         f64s("p_min", pts(), |p| p.measures.p_min),
         f64s("p_abs_min", pts(), |p| p.measures.p_abs_min),
         multipliers("multipliers", pts()),
-        Column::new("state", n, &[10], Values::F64(state)),
+        Column::new("point_state", n, &[10], Values::F64(state)),
     ]
 }
 
@@ -191,7 +191,7 @@ pub fn write(path: &Path, header: &BoundariesHeader, m: &Map) -> Result<(), IoEr
                 "slice_value" => continue,
                 "curve_end" => &["curve", "end"],
                 "multipliers" => &["point", "multiplier", "re_im"],
-                "state" => &["point", "state"],
+                "point_state" => &["point", "state"],
                 "codim2_multipliers" => &["codim2", "multiplier", "re_im"],
                 n if n.starts_with("curve_") => &["curve"],
                 n if n.starts_with("codim2_") => &["codim2"],
@@ -201,4 +201,68 @@ pub fn write(path: &Path, header: &BoundariesHeader, m: &Map) -> Result<(), IoEr
         }
         attach_named(file, &coords, &datasets, p)
     })
+}
+
+/// The classes of a brute-force `[grid]` sweep over one key, to draw under a map's curves:
+/// from a `results.h5` whose grid has that key (its first branch).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClassMap {
+    /// Ω [N].
+    pub omega: Vec<f64>,
+    /// The key's value of each grid point [G].
+    pub values: Vec<f64>,
+    /// Class codes [G, N] (`dynamics::OrbitClass::code`).
+    pub class: Vec<u8>,
+    /// Periods [G, N].
+    pub period: Vec<u32>,
+    /// Fraction of time with |p̄| ≤ 1 [G, N].
+    pub contact_loss: Vec<f64>,
+    /// Fraction of time with p̄ < −1 [G, N].
+    pub backside: Vec<f64>,
+}
+
+/// Read the class map of `key` from the results file `path` (a grid over `key` alone).
+pub fn read_class_map(path: &Path, key: &str) -> Result<ClassMap, IoError> {
+    use super::{h5err, read_attr_str_list};
+    let file = hdf5::File::open(path).map_err(h5err(path))?;
+    let keys = read_attr_str_list(&file, "grid_keys", path)?;
+    if keys != [key] {
+        return Err(IoError::Layout {
+            path: path.display().to_string(),
+            message: format!("its [grid] is over {keys:?}, not {key} alone"),
+        });
+    }
+    let read_f64 = |name: &str| -> Result<Vec<f64>, IoError> {
+        file.dataset(name)
+            .and_then(|d| d.read_raw::<f64>())
+            .map_err(h5err(path))
+    };
+    let omega = read_f64("omega")?;
+    let values = read_f64("grid/values")?;
+    let (g, n) = (values.len(), omega.len());
+    let first = |v: Vec<f64>| -> Vec<f64> { first_branch(&v, g, n) };
+    let class: Vec<u8> = file
+        .dataset("class")
+        .and_then(|d| d.read_raw::<u8>())
+        .map_err(h5err(path))?;
+    let period: Vec<u32> = file
+        .dataset("period")
+        .and_then(|d| d.read_raw::<u32>())
+        .map_err(h5err(path))?;
+    Ok(ClassMap {
+        class: first_branch(&class, g, n),
+        period: first_branch(&period, g, n),
+        contact_loss: first(read_f64("contact_loss_fraction")?),
+        backside: first(read_f64("backside_fraction")?),
+        omega,
+        values,
+    })
+}
+
+/// The first branch [G, N] of a [G, B, N] array.
+fn first_branch<T: Copy>(v: &[T], g: usize, n: usize) -> Vec<T> {
+    let b = v.len().checked_div(g * n).unwrap_or(0);
+    (0..g)
+        .flat_map(|gi| v[gi * b * n..gi * b * n + n].iter().copied())
+        .collect()
 }

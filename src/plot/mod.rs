@@ -5,6 +5,7 @@
 pub mod basin_fractions;
 pub mod basins;
 pub mod bifurcation;
+pub mod boundaries;
 pub mod chain;
 pub mod chain_speed;
 pub mod continuation;

@@ -10,6 +10,7 @@ mod common;
 
 mod architecture;
 mod basins;
+mod boundaries_cli;
 mod cli_mesh;
 mod cli_tehl;
 mod config_keys;

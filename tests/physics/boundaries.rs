@@ -7,7 +7,7 @@
 
 use gearsweep::config::{load, SweepFile};
 use gearsweep::continuation::boundaries::{
-    crossings, map, seeds, Curve, CurveKind, CurveSettings, Map, Plane, Request, Window,
+    crossings, map, seeds, Codim2Kind, Curve, CurveKind, CurveSettings, Map, Plane, Request, Window,
 };
 use gearsweep::continuation::Kind;
 use gearsweep::mesh::Coefficients;
@@ -112,4 +112,166 @@ fn curves_cross_each_slice_at_its_one_parameter_events() {
         (0.04, 0.056),
         [0.042, 0.046, 0.055],
     );
+}
+
+/// One event of the brute-force reference (`tests/data/boundaries-reference.csv`).
+struct Event {
+    key: String,
+    value: f64,
+    kind: String,
+    omega: f64,
+}
+
+/// The reference's events: fixed-step RK4 (another integrator, no kink events), swept up
+/// and down in Ω at steps of 5e-4 from the previous Ω's state (`scripts/boundaries-reference.py`).
+fn reference() -> Vec<Event> {
+    let text = std::fs::read_to_string("tests/data/boundaries-reference.csv").unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            Event {
+                key: f[0].to_string(),
+                value: f[1].parse().unwrap(),
+                kind: f[3].to_string(),
+                omega: f[4].parse().unwrap(),
+            }
+        })
+        .collect()
+}
+
+/// The brute force locates a jump to its Ω step (5e-4, the step's midpoint: ±2.5e-4) and a
+/// grazing or doubling by interpolation inside a step; RK4 at 1024 steps a period moves an
+/// orbit's Ω by far less. 0.002 is the bound.
+const REFERENCE_TOL: f64 = 0.002;
+
+/// Every reference event of the kinds mapped with `key` in the map's window (Ω within
+/// `margin` of its edges) lies on a P-1 curve of its kind: the curve crosses the event's key
+/// value within [`REFERENCE_TOL`] of its Ω. Returns how many events were checked.
+fn check_reference(m: &Map, plane: &Plane, key: &str, kinds: &[CurveKind], margin: f64) -> usize {
+    let w = m.window;
+    let mut checked = 0;
+    for e in reference().iter().filter(|e| e.key == key) {
+        let Some(kind) = kinds.iter().find(|k| k.name() == e.kind) else {
+            continue;
+        };
+        let inside = (w.value.0..=w.value.1).contains(&e.value)
+            && (w.omega.0 + margin..=w.omega.1 - margin).contains(&e.omega);
+        if !inside {
+            continue;
+        }
+        let got = omegas_at(plane, &m.curves, *kind, e.value);
+        let d = got
+            .iter()
+            .map(|g| (g - e.omega).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d < REFERENCE_TOL,
+            "{key} = {}: reference {} at Omega {}, curves cross at {got:?}",
+            e.value,
+            e.kind,
+            e.omega
+        );
+        checked += 1;
+    }
+    checked
+}
+
+/// The low hysteresis loop at f_m 0.04–0.056: its two folds and the no-impact orbit's
+/// contact-loss grazing agree with the brute-force reference at f_m 0.04 and 0.05 (up: the
+/// jump down at the upper fold, the grazing before it; down: the jump up at the lower fold;
+/// f_m 0.04's upper fold and grazing, at 0.6608 and 0.6597, lie past the window's margin).
+#[test]
+fn low_loop_matches_the_brute_force_reference() {
+    let sweep = seed_pair();
+    let req = request("dynamics.f_m", 0.05, (0.60, 0.66), (0.04, 0.056), &[0.05]);
+    let (m, plane) = run(&sweep, &req);
+    let kinds = [CurveKind::Fold, CurveKind::GrazingContact];
+    let n = check_reference(&m, &plane, "dynamics.f_m", &kinds, 0.002);
+    assert!(n >= 4, "only {n} reference events checked");
+}
+
+/// The similarity of model §14 (ḡ = 0, no back contact: only f_m/f_a matters): the fold
+/// curves in (Ω, f_a) at f_m 0.05 are those in (Ω, f_m) at f_a 0.1 with f_m = 0.1 · 0.05/f_a.
+/// Every point of the f_a map's fold curves is matched by a crossing of the f_m map's fold
+/// curves at the rescaled value, to 1e-6 in Ω (both located to 1e-7 or better).
+#[test]
+fn fold_curves_depend_on_f_m_over_f_a_only() {
+    let sweep = seed_pair();
+    let fm = request("dynamics.f_m", 0.05, (0.60, 0.66), (0.04, 0.056), &[0.05]);
+    let (m_fm, plane_fm) = run(&sweep, &fm);
+    let fa = request("dynamics.f_a", 0.1, (0.60, 0.66), (0.0893, 0.125), &[0.1]);
+    let (m_fa, _) = run(&sweep, &fa);
+    let mut checked = 0;
+    for c in m_fa.curves.iter().filter(|c| c.kind == CurveKind::Fold) {
+        for p in c.points.iter().step_by(5) {
+            let v = 0.1 * 0.05 / p.value;
+            if !(0.04..=0.056).contains(&v) {
+                continue;
+            }
+            let got = omegas_at(&plane_fm, &m_fm.curves, CurveKind::Fold, v);
+            let d = got
+                .iter()
+                .map(|g| (g - p.omega).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                d < 1e-6,
+                "f_a = {}: fold at Omega {}; the f_m map at {v} has folds at {got:?}",
+                p.value,
+                p.omega
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 4, "only {checked} fold points compared");
+}
+
+/// The P-1 kinds the brute force sees on its stable branches.
+const SEEN: [CurveKind; 3] = [
+    CurveKind::Fold,
+    CurveKind::GrazingContact,
+    CurveKind::PeriodDoubling,
+];
+
+/// The map in (Ω, f_m) over Ω 0.5–0.8 and f_m 0.01–0.12: every fold, contact-loss
+/// grazing and period doubling of the brute-force reference at f_m 0.02–0.12 lies on a P-1
+/// curve of its kind within 0.002 in Ω; the low loop's two folds are one fold curve, turning
+/// in f_m at a cusp between f_m 0.01 and 0.025 (where the loop closes); a period-doubling
+/// curve turns in f_m above 0.075.
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn f_m_map_matches_the_brute_force_reference() {
+    let sweep = seed_pair();
+    let req = request("dynamics.f_m", 0.05, (0.5, 0.8), (0.01, 0.12), &[]);
+    let (m, plane) = run(&sweep, &req);
+    let n = check_reference(&m, &plane, "dynamics.f_m", &SEEN, 0.002);
+    assert!(n >= 20, "only {n} reference events checked");
+    let cusp = m
+        .codim2
+        .iter()
+        .find(|c| c.kind == Codim2Kind::Cusp && c.point.value < 0.025);
+    let cusp = cusp.unwrap_or_else(|| panic!("no cusp below f_m 0.025: {:?}", m.codim2));
+    assert!(cusp.point.value > 0.01, "{:?}", cusp.point.value);
+    let pd_low = m
+        .curves
+        .iter()
+        .filter(|c| c.kind == CurveKind::PeriodDoubling && c.period == 1)
+        .flat_map(|c| c.points.iter().map(|p| p.value))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        (0.075..0.085).contains(&pd_low),
+        "P-1 doubling from f_m {pd_low}"
+    );
+}
+
+/// The same over f_a 0.05–0.2 at f_m 0.05: the reference's events at f_a 0.05, 0.07, 0.15
+/// and 0.2 lie on the curves within 0.002 in Ω.
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn f_a_map_matches_the_brute_force_reference() {
+    let sweep = seed_pair();
+    let req = request("dynamics.f_a", 0.1, (0.5, 0.8), (0.05, 0.2), &[]);
+    let (m, plane) = run(&sweep, &req);
+    let n = check_reference(&m, &plane, "dynamics.f_a", &SEEN, 0.002);
+    assert!(n >= 8, "only {n} reference events checked");
 }

@@ -125,9 +125,11 @@ impl Map {
     }
 }
 
-/// The window's ends, the starting value and the midpoints between them.
+/// The window's ends, the starting value and the midpoints between them (rounded to 1e-12,
+/// so that they print as written).
 pub fn default_slices(lo: f64, v: f64, hi: f64) -> Vec<f64> {
-    let mut s = vec![lo, 0.5 * (lo + v), v, 0.5 * (v + hi), hi];
+    let mid = |a: f64, b: f64| (0.5 * (a + b) * 1e12).round() / 1e12;
+    let mut s = vec![lo, mid(lo, v), v, mid(v, hi), hi];
     s.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * (1.0 + b.abs()));
     s
 }
@@ -205,6 +207,28 @@ fn on_curve(plane: &Plane, curve: &Curve, seed: &Seed, s: &CurveSettings) -> boo
         .any(|c| (c.omega - seed.omega).abs() < SAME_SEED)
 }
 
+/// The curves without those that are part of a longer one: a curve that ended early (a
+/// step-size underflow) is traced again, whole, from a seed it did not reach; its own seed
+/// then lies on the longer curve ([`on_curve`]), and it is dropped.
+fn without_parts(
+    plane: &Plane,
+    curves: Vec<Curve>,
+    seeds: &[&Seed],
+    s: &CurveSettings,
+) -> Vec<Curve> {
+    let part = |i: usize| {
+        curves.iter().enumerate().any(|(j, c)| {
+            j != i && c.points.len() > curves[i].points.len() && on_curve(plane, c, seeds[i], s)
+        })
+    };
+    let keep: Vec<bool> = (0..curves.len()).map(|i| !part(i)).collect();
+    curves
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(c, k)| k.then_some(c))
+        .collect()
+}
+
 /// A codimension-2 point of the map, with the curves it was located on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Codim2Point {
@@ -278,6 +302,7 @@ pub fn map(
         .collect();
     let all: Vec<Seed> = slices.iter().flat_map(|s| seeds::seeds(s, &w)).collect();
     let mut curves: Vec<Curve> = Vec::new();
+    let mut traced: Vec<&Seed> = Vec::new();
     let mut failed = Vec::new();
     for seed in &all {
         if curves
@@ -291,7 +316,8 @@ pub fn map(
         match curve::trace(&plane, seed.kind, seed.period, &z, &w, &req.settings) {
             Ok(mut c) => {
                 c.stable_side = side::stable_side(&plane, &c, &w);
-                curves.push(c)
+                curves.push(c);
+                traced.push(seed);
             }
             Err(e) => failed.push(Failed {
                 seed: seed.clone(),
@@ -299,6 +325,7 @@ pub fn map(
             }),
         }
     }
+    let curves = without_parts(&plane, curves, &traced, &req.settings);
     Ok(Map {
         key: req.key.clone(),
         window: w,
