@@ -244,7 +244,8 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
         Some(s) => list(s)?,
         None => Vec::new(),
     };
-    let loaded = args.sweep.load()?;
+    // the keys a boundary reads are those of a branch of periodic orbits (`continue`)
+    let loaded = args.sweep.load(crate::config::live::Reader::Continue)?;
     let file = &loaded.file;
     if crate::sweep::worker::follows_omega(file) {
         return Err(UsageError(
