@@ -134,9 +134,7 @@ pub fn draw(overlay: &Overlay, under: &[Cell], title: &str, path: &Path) -> Resu
                 )
             }))
             .map_err(&err)?;
-        if !under.is_empty() {
-            draw_class_legend(&mut chart, (x0, y0), &err)?;
-        }
+        draw_class_legend(&mut chart, under, (x0, y0), &err)?;
         draw_curves(&mut chart, overlay, &err)?;
         draw_codim2(&mut chart, overlay, &err)?;
         chart
@@ -167,7 +165,8 @@ fn draw_curves<DB: DrawingBackend>(
     err: &impl Fn(DrawingAreaErrorKind<DB::ErrorType>) -> PlotError,
 ) -> Result<(), PlotError> {
     let mut labelled: Vec<(CurveKind, u32)> = Vec::new();
-    for c in &overlay.curves {
+    // a curve of one point (its continuation failed at the seed) has no line to draw
+    for c in overlay.curves.iter().filter(|c| c.points.len() > 1) {
         let colour = kind_colour(c.kind);
         let style = colour.stroke_width(3);
         let series = if c.period == 1 {
@@ -186,22 +185,39 @@ fn draw_curves<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Legend entries of the class fills (drawn as empty series at the chart's corner).
+/// Legend entries of the class fills that `under` uses (drawn as empty series at the chart's
+/// corner).
 fn draw_class_legend<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
+    under: &[Cell],
     at: (f64, f64),
     err: &impl Fn(DrawingAreaErrorKind<DB::ErrorType>) -> PlotError,
 ) -> Result<(), PlotError> {
-    let entries = [
-        ("sweep: P-1", class_fill(1, 1, 0.0, 0.0)),
-        ("sweep: P-1, contact loss", class_fill(1, 1, 0.5, 0.0)),
-        ("sweep: P-2", class_fill(1, 2, 0.0, 0.0)),
-        ("sweep: P-3 and more", class_fill(1, 3, 0.0, 0.0)),
-        ("sweep: quasi-periodic", class_fill(2, 0, 0.0, 0.0)),
-        ("sweep: chaotic", class_fill(3, 0, 0.0, 0.0)),
-        ("sweep: back-side impact", class_fill(1, 1, 0.5, 0.5)),
+    let buckets = [
+        (1, 1, "P-1"),
+        (1, 2, "P-2"),
+        (1, 3, "P-3 and more"),
+        (2, 0, "quasi-periodic"),
+        (3, 0, "chaotic"),
+        (0, 0, "other"),
     ];
+    let contact = [
+        (0.0, 0.0, ""),
+        (0.5, 0.0, ", contact loss"),
+        (0.5, 0.5, ", back-side impact"),
+    ];
+    let entries = buckets.iter().flat_map(|&(class, period, name)| {
+        contact.iter().map(move |&(c, b, what)| {
+            (
+                format!("sweep: {name}{what}"),
+                class_fill(class, period, c, b),
+            )
+        })
+    });
     for (label, fill) in entries {
+        if !under.iter().any(|c| c.fill == fill) {
+            continue;
+        }
         chart
             .draw_series(std::iter::once(Circle::new(at, 0, fill.filled())))
             .map_err(err)?

@@ -11,7 +11,6 @@
 
 use super::codim2::{kappa, test_values, watched, Codim2Kind, Tests};
 use super::plane::{Plane, Window};
-use super::side::StableSide;
 use super::system::{correct, defining_matrix, tangent, Border, Condition, CurveKind, Solved};
 use crate::continuation::family::Measures;
 use crate::continuation::newton::{shifted, NewtonError, NewtonSettings};
@@ -568,4 +567,39 @@ pub fn trace(
         ends: [back_end, fwd_end],
         stable_side: StableSide::Unknown,
     })
+}
+
+/// Where a curve's orbit is stable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum StableSide {
+    /// At lower Ω.
+    OmegaBelow,
+    /// At higher Ω.
+    OmegaAbove,
+    /// At lower key values.
+    ValueBelow,
+    /// At higher key values.
+    ValueAbove,
+    /// On both sides (a grazing curve of a stable orbit).
+    Both,
+    /// On neither.
+    Neither,
+    /// Not probed (a curve of fewer than two points, or the shooting failed on both sides).
+    Unknown,
+}
+
+impl StableSide {
+    /// The JSON name: `omega-below`, `omega-above`, `value-below`, `value-above`, `both`,
+    /// `neither`, `unknown`.
+    pub fn name(self) -> &'static str {
+        match self {
+            StableSide::OmegaBelow => "omega-below",
+            StableSide::OmegaAbove => "omega-above",
+            StableSide::ValueBelow => "value-below",
+            StableSide::ValueAbove => "value-above",
+            StableSide::Both => "both",
+            StableSide::Neither => "neither",
+            StableSide::Unknown => "unknown",
+        }
+    }
 }

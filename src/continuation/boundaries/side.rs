@@ -16,40 +16,7 @@ use crate::continuation::newton::{shoot, NewtonSettings};
 use crate::dynamics::floquet::eigenvalues;
 use crate::dynamics::modes::max_abs;
 
-/// Where a curve's orbit is stable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-pub enum StableSide {
-    /// At lower Ω.
-    OmegaBelow,
-    /// At higher Ω.
-    OmegaAbove,
-    /// At lower key values.
-    ValueBelow,
-    /// At higher key values.
-    ValueAbove,
-    /// On both sides (a grazing curve of a stable orbit).
-    Both,
-    /// On neither.
-    Neither,
-    /// Not probed (a curve of fewer than two points, or the shooting failed on both sides).
-    Unknown,
-}
-
-impl StableSide {
-    /// The JSON name: `omega-below`, `omega-above`, `value-below`, `value-above`, `both`,
-    /// `neither`, `unknown`.
-    pub fn name(self) -> &'static str {
-        match self {
-            StableSide::OmegaBelow => "omega-below",
-            StableSide::OmegaAbove => "omega-above",
-            StableSide::ValueBelow => "value-below",
-            StableSide::ValueAbove => "value-above",
-            StableSide::Both => "both",
-            StableSide::Neither => "neither",
-            StableSide::Unknown => "unknown",
-        }
-    }
-}
+pub use super::curve::StableSide;
 
 /// The probe's step, as a fraction of the window's width in the probed direction.
 pub const PROBE: f64 = 1e-3;
