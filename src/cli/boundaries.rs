@@ -17,7 +17,8 @@ pub struct BoundariesArgs {
     #[command(flatten)]
     sweep: OnePointArgs,
     /// The second parameter: a [dynamics] key (dynamics.f_m, f_a, zeta_m, support_stiffness,
-    /// support_damping).
+    /// support_damping, half_backlash_um, transmission_error_um) or operating.torque_nm (with a
+    /// physical half backlash or transmission error).
     #[arg(long, value_name = "dotted.key")]
     param: String,
     /// The key value of the first seed continuation.

@@ -26,8 +26,9 @@ pub struct ContinueArgs {
     /// Stop once the parameter has passed this value (its sign decides the direction).
     #[arg(long, value_name = "VALUE", allow_negative_numbers = true)]
     to: Option<f64>,
-    /// Continue in this [dynamics] key at fixed Ω instead of in Ω (dynamics.f_a, f_m,
-    /// zeta_m, support_stiffness, support_damping).
+    /// Continue in this key at fixed Ω instead of in Ω (dynamics.f_a, f_m, zeta_m,
+    /// support_stiffness, support_damping, half_backlash_um, transmission_error_um, or
+    /// operating.torque_nm with a physical half backlash or transmission error).
     #[arg(long, value_name = "dotted.key")]
     param: Option<String>,
     /// First arclength step (default 0.01; the largest is 4 times it).

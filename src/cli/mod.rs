@@ -141,6 +141,8 @@ impl OnePointArgs {
             let plan = crate::sweep::Plan::new(&loaded)?;
             let g = pick_point(&plan, self.point.as_deref())?;
             loaded.file = plan.grid[g].sweep.clone();
+        } else {
+            crate::mesh::resolve_static_load(&mut loaded.file)?;
         }
         notes(check(&loaded, &[&loaded.file], reader, GridUse::One)?);
         Ok(loaded)

@@ -18,10 +18,20 @@ pub struct DynamicsConfig {
     /// no friction), `explicit` (harmonics in `[dynamics.explicit]`) or `chain` (the TEHL
     /// chain, variant `chain.variant`).
     pub coefficients: CoefficientSource,
-    /// Dimensionless static load f_a = F_pm/(m_e b ω_n²) (default 0.1).
+    /// Dimensionless static load f_a = F_pm/(m_e b ω_n²) (default 0.1). With
+    /// `half_backlash_um` it follows from the torque instead and must not be given.
     pub f_a: f64,
-    /// Dimensionless transmission-error amplitude f_m = e1/b (default 0.05).
+    /// Dimensionless transmission-error amplitude f_m = e1/b (default 0.05). With
+    /// `transmission_error_um` it follows from e1 and b instead and must not be given.
     pub f_m: f64,
+    /// Physical half backlash b, µm (optional, model §14; no default). When given, the static
+    /// load f_a = F_pm/(k_m b) follows the torque (F_pm = T_p/r_pb) and the mean tooth
+    /// stiffness k_m, and b is the length scale of the results.
+    pub half_backlash_um: Option<f64>,
+    /// Physical transmission-error amplitude e1, µm (optional, model §14; no default). When
+    /// given, f_m = e1/b with b the half backlash (`half_backlash_um`, or F_pm/(f_a k_m)
+    /// without it, when f_m then follows the torque too).
+    pub transmission_error_um: Option<f64>,
     /// Mesh damping ratio ζ_m = c_m/(2 m_e ω_n) (default 0.06, assumption).
     pub zeta_m: f64,
     /// Dimensionless support stiffness k̄_s = k/(m ω_n²), all four bearing directions
@@ -113,6 +123,8 @@ impl Default for DynamicsConfig {
             coefficients: CoefficientSource::ToothOnly,
             f_a: 0.1,
             f_m: 0.05,
+            half_backlash_um: None,
+            transmission_error_um: None,
             zeta_m: 0.06,
             support_stiffness: 1.2,
             support_damping: 0.01,
@@ -131,6 +143,12 @@ impl DynamicsConfig {
     pub fn validate(&self) -> Result<(), Invalid> {
         check_range("dynamics.f_a", self.f_a, 1e-9, 100.0, "")?;
         check_range("dynamics.f_m", self.f_m, 0.0, 100.0, "")?;
+        if let Some(b) = self.half_backlash_um {
+            check_range("dynamics.half_backlash_um", b, 0.01, 1e4, " µm")?;
+        }
+        if let Some(e) = self.transmission_error_um {
+            check_range("dynamics.transmission_error_um", e, 0.0, 1e4, " µm")?;
+        }
         check_range("dynamics.zeta_m", self.zeta_m, 0.0, 2.0, "")?;
         check_range(
             "dynamics.support_stiffness",

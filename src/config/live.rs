@@ -159,7 +159,6 @@ const FILM_KEYS: &[&str] = &[
     "solids.e_reduced_pa",
     "solids.conductivity_w_per_m_k",
     "solids.specific_heat_j_per_kg_k",
-    "operating.torque_nm",
     "chain.table_nodes_per_side",
     "chain.max_film_layers",
     "chain.max_table_nodes_per_side",
@@ -168,6 +167,14 @@ const FILM_KEYS: &[&str] = &[
 ];
 /// Keys of the point contact (model §6) and the keys the rules treat on their own.
 const FILM_EXCEPT: &[&str] = &["tehl.point.", "tehl.thermal"];
+
+/// A physical half backlash: f_a = F_pm/(k_m b) follows the torque (model §14).
+const PHYSICAL_B: &[Req] = &[given("dynamics.half_backlash_um")];
+/// A physical transmission error: f_m = e1/b follows the torque through b = F_pm/(f_a k_m).
+const PHYSICAL_E: &[Req] = &[given("dynamics.transmission_error_um")];
+const TORQUE_WHY: &str = "the dimensionless dynamics reads the torque only through the chain's \
+                          film, the flash record, or f_a = F_pm/(k_m b) and f_m = e1/b at a \
+                          physical half backlash or transmission error (model §14)";
 
 const COEFFS_WHY: &str = "the dynamics reads the oil film only through the chain's k̄, ḡ";
 const COEFFS_FLASH_WHY: &str =
@@ -207,11 +214,11 @@ pub const RULES: &[Rule] = &[
             "chain.speed",
             "chain.speed_nodes",
         ],
-        except: &["dynamics.f_a"],
+        except: &["dynamics.f_a", "dynamics.half_backlash_um"],
         readers: &[Chain],
         live_when: NEVER,
         why: "`gearsweep chain` solves the chain at operating.speed_rpm and hands the dynamics \
-              only f_a's scale of ḡ",
+              only the half backlash's scale of ḡ (f_a or dynamics.half_backlash_um)",
     },
     Rule {
         keys: &["gear.clearance_coeff"],
@@ -241,6 +248,20 @@ pub const RULES: &[Rule] = &[
         readers: &[Sweep],
         live_when: &[CHAIN_FILM, FLASH],
         why: COEFFS_FLASH_WHY,
+    },
+    Rule {
+        keys: &["operating.torque_nm"],
+        except: &[],
+        readers: ONE_OMEGA,
+        live_when: &[CHAIN_FILM, PHYSICAL_B, PHYSICAL_E],
+        why: TORQUE_WHY,
+    },
+    Rule {
+        keys: &["operating.torque_nm"],
+        except: &[],
+        readers: &[Sweep],
+        live_when: &[CHAIN_FILM, FLASH, PHYSICAL_B, PHYSICAL_E],
+        why: TORQUE_WHY,
     },
     Rule {
         keys: &["operating.speed_rpm"],
@@ -732,9 +753,21 @@ impl Failed {
 }
 
 /// A validated sweep as the TOML tree the rules read (defaults filled in, options that are
-/// not given absent).
+/// not given absent, and f_a, f_m absent where a physical key determines them: the tree
+/// reads back as the same sweep).
 pub fn resolved_tree(file: &SweepFile) -> toml::Table {
-    toml::Table::try_from(file).unwrap_or_default()
+    let mut tree = toml::Table::try_from(file).unwrap_or_default();
+    if let Some(d) = tree.get_mut("dynamics").and_then(|d| d.as_table_mut()) {
+        for (physical, dimensionless) in [
+            ("half_backlash_um", "f_a"),
+            ("transmission_error_um", "f_m"),
+        ] {
+            if d.contains_key(physical) {
+                d.remove(dimensionless);
+            }
+        }
+    }
+    tree
 }
 
 /// Whether `key` is inert at every one of `points` (resolved trees): the reason at the
@@ -962,6 +995,7 @@ mod tests {
     /// A configuration with every optional key and table given, as the rules read it.
     fn full_tree() -> toml::Table {
         let text = "name = \"t\"\n[dynamics]\nmass_ratio_pinion = 0.5\nmass_ratio_gear = 0.1\n\
+                    half_backlash_um = 60.0\ntransmission_error_um = 3.0\n\
                     [dynamics.initial]\nq = 1.1\n[tehl.point]\nlevels = 4\n\
                     [basins]\nsamples = 10\n";
         resolved_tree(&SweepFile::from_toml_str(text).unwrap())

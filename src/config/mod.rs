@@ -298,6 +298,47 @@ fn validate_grid(grid: &toml::Table) -> Result<(), Invalid> {
     Ok(())
 }
 
+/// The physical keys of model §14 and the dimensionless ones they determine: each pair, as
+/// written in `[dynamics]` or as a `[grid]` axis.
+const PHYSICAL_PAIRS: [(&str, &str, &str); 2] = [
+    (
+        "dynamics.half_backlash_um",
+        "dynamics.f_a",
+        "f_a = F_pm/(k_m b) follows the torque",
+    ),
+    (
+        "dynamics.transmission_error_um",
+        "dynamics.f_m",
+        "f_m = e1/b follows the transmission error",
+    ),
+];
+
+/// A physical key and the dimensionless key it determines are never both given (in the file,
+/// a `--set` or a grid axis): the second would be silently replaced.
+fn check_physical_pairs(tree: &toml::Table) -> Result<(), Invalid> {
+    let grid = tree.get("grid").and_then(|g| g.as_table());
+    let given = |dotted: &str| {
+        let (table, leaf) = dotted.split_once('.').expect("a dotted key");
+        let in_table = tree
+            .get(table)
+            .and_then(|t| t.as_table())
+            .is_some_and(|t| t.contains_key(leaf));
+        in_table || grid.is_some_and(|g| g.contains_key(dotted))
+    };
+    for (physical, dimensionless, follows) in PHYSICAL_PAIRS {
+        if given(physical) && given(dimensionless) {
+            return Err(Invalid::new(
+                dimensionless,
+                format!(
+                    "is given together with {physical}: with the physical value {follows} \
+                     (model §14); give one of {dimensionless} and {physical}"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Every number in the tree must be finite: NaN slips through range checks written as
 /// `v <= 0.0` (false for NaN), so it is refused here, naming the key, before anything reads it.
 fn check_finite_tree(value: &toml::Value, key: &str) -> Result<(), Invalid> {
@@ -362,6 +403,11 @@ fn parse_tree(file: &str, text: &str) -> Result<toml::Table, ConfigError> {
 
 /// Deserialise and validate a merged TOML tree.
 pub fn from_tree(file: &str, tree: toml::Table) -> Result<SweepFile, ConfigError> {
+    check_physical_pairs(&tree).map_err(|inv| ConfigError::Key {
+        file: file.to_string(),
+        key: inv.key,
+        message: inv.message,
+    })?;
     let value = toml::Value::Table(tree);
     check_finite_tree(&value, "").map_err(|inv| ConfigError::Key {
         file: file.to_string(),

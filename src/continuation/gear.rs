@@ -4,8 +4,9 @@
 //! 10-state model (and its 10×10 fundamental matrix, kinks located as events) from the
 //! embedded state and projects back; the projected monodromy is the exact coupled block.
 //!
-//! The parameter is Ω, or one of the `[dynamics]` keys the model reads directly (f_a, f_m,
-//! ζ_m, k̄_s, c̄) at a fixed Ω.
+//! The parameter is Ω, or at a fixed Ω one of the `[dynamics]` keys the model reads directly
+//! (f_a, f_m, ζ_m, k̄_s, c̄), the physical half backlash and transmission error, or the torque
+//! through them (model §14).
 
 use super::family::{scan_orbit, Family, Flow, FlowError, Measures};
 use crate::config::DynamicsConfig;
@@ -19,13 +20,17 @@ use crate::dynamics::{Model, OrbitSettings};
 use crate::mesh::Coefficients;
 use std::borrow::Cow;
 
-/// The `[dynamics]` keys a branch can be continued in (those the model reads directly).
-pub const PARAMETER_KEYS: [&str; 5] = [
+/// The keys a branch can be continued in: the `[dynamics]` keys the model reads directly, the
+/// physical half backlash and transmission error, and the torque through them (model §14).
+pub const PARAMETER_KEYS: [&str; 8] = [
     "dynamics.f_a",
     "dynamics.f_m",
     "dynamics.zeta_m",
     "dynamics.support_stiffness",
     "dynamics.support_damping",
+    "dynamics.half_backlash_um",
+    "dynamics.transmission_error_um",
+    "operating.torque_nm",
 ];
 
 /// The continuation parameter of a gear branch.
@@ -33,7 +38,7 @@ pub const PARAMETER_KEYS: [&str; 5] = [
 pub enum Parameter {
     /// The mesh frequency Ω.
     Omega,
-    /// A `[dynamics]` key (one of [`PARAMETER_KEYS`]) at the fixed mesh frequency `omega`.
+    /// A key (one of [`PARAMETER_KEYS`]) at the fixed mesh frequency `omega`.
     Key {
         /// Dotted key.
         key: String,
@@ -59,29 +64,90 @@ impl Parameter {
     }
 }
 
-/// Read a parameter key's value from a `[dynamics]` table.
-pub fn key_value(cfg: &DynamicsConfig, key: &str) -> Option<f64> {
+/// Whether continuing in `key` moves the model of `coefficients` and `cfg`: `Err` with the
+/// reason and the remedy when it would not (f_a beside a physical half backlash, a physical
+/// key the file does not give, the torque without one or with a chain's oil film).
+pub fn check_key(
+    coefficients: &Coefficients,
+    cfg: &DynamicsConfig,
+    key: &str,
+) -> Result<(), String> {
+    let b = cfg.half_backlash_um.is_some();
+    let e = cfg.transmission_error_um.is_some();
+    let why = match key {
+        "dynamics.f_a" if b => {
+            "f_a = F_pm/(k_m b) follows dynamics.half_backlash_um here: continue in it or in \
+             operating.torque_nm"
+        }
+        "dynamics.f_m" if e => {
+            "f_m = e1/b follows dynamics.transmission_error_um here: continue in it"
+        }
+        "dynamics.half_backlash_um" if !b => {
+            "the file gives no physical half backlash: give dynamics.half_backlash_um (and leave \
+             out f_a) or continue in dynamics.f_a"
+        }
+        "dynamics.transmission_error_um" if !e => {
+            "the file gives no physical transmission error: give \
+             dynamics.transmission_error_um (and leave out f_m) or continue in dynamics.f_m"
+        }
+        "operating.torque_nm" if !b && !e => {
+            "the dimensionless model reads the torque only through f_a = F_pm/(k_m b) or \
+             f_m = e1/b: give dynamics.half_backlash_um or dynamics.transmission_error_um"
+        }
+        "operating.torque_nm" if film_source(coefficients) => {
+            "the chain's k̄, ḡ with an oil film follow the torque, and a table of them over \
+             torque is not built: use tooth-only or explicit coefficients, or a [grid] over \
+             operating.torque_nm"
+        }
+        _ => return Parameter::key(key, 0.0).map(|_| ()),
+    };
+    Err(format!("--param {key}: {why}"))
+}
+
+/// Whether the coefficients come from a chain with an oil film (they depend on the torque).
+fn film_source(c: &Coefficients) -> bool {
+    c.source.starts_with("chain:") && !c.source.starts_with("chain:no-flash")
+}
+
+/// Read a parameter key's value from the model's inputs.
+pub fn key_value(coefficients: &Coefficients, cfg: &DynamicsConfig, key: &str) -> Option<f64> {
     Some(match key {
         "dynamics.f_a" => cfg.f_a,
         "dynamics.f_m" => cfg.f_m,
         "dynamics.zeta_m" => cfg.zeta_m,
         "dynamics.support_stiffness" => cfg.support_stiffness,
         "dynamics.support_damping" => cfg.support_damping,
+        "dynamics.half_backlash_um" => cfg.half_backlash_um?,
+        "dynamics.transmission_error_um" => cfg.transmission_error_um?,
+        "operating.torque_nm" => coefficients.torque_nm,
         _ => return None,
     })
 }
 
-/// Set a parameter key's value in a `[dynamics]` table (a key not in [`PARAMETER_KEYS`]
-/// changes nothing).
-pub fn set_key(cfg: &mut DynamicsConfig, key: &str, v: f64) {
+/// The model's inputs with a parameter key at `v` (a key not in [`PARAMETER_KEYS`] changes
+/// nothing): the torque and the half backlash move the coefficients' scales
+/// ([`Coefficients::at_torque`]), the rest the `[dynamics]` table; f_a and f_m are then
+/// written as the physical keys give them ([`Coefficients::static_load`]), so the table reads
+/// what the model does.
+pub fn set_key(coefficients: &mut Coefficients, cfg: &mut DynamicsConfig, key: &str, v: f64) {
     match key {
         "dynamics.f_a" => cfg.f_a = v,
         "dynamics.f_m" => cfg.f_m = v,
         "dynamics.zeta_m" => cfg.zeta_m = v,
         "dynamics.support_stiffness" => cfg.support_stiffness = v,
         "dynamics.support_damping" => cfg.support_damping = v,
-        _ => {}
+        "dynamics.half_backlash_um" => {
+            cfg.half_backlash_um = Some(v);
+            coefficients.backlash_half_m = v * 1e-6;
+        }
+        "dynamics.transmission_error_um" => cfg.transmission_error_um = Some(v),
+        "operating.torque_nm" => {
+            let physical = cfg.half_backlash_um.is_some();
+            *coefficients = coefficients.at_torque(v, physical, cfg.f_a);
+        }
+        _ => return,
     }
+    (cfg.f_a, cfg.f_m) = coefficients.static_load(cfg);
 }
 
 /// The gear model as a family of Poincaré maps.
@@ -129,12 +195,15 @@ impl GearFamily {
     /// The model at parameter value λ (the fixed one in Ω continuation).
     pub fn model_at(&self, lambda: f64) -> Result<Cow<'_, Model>, FlowError> {
         match (&self.parameter, &self.source) {
-            (Parameter::Key { key, .. }, Some((coefficients, base))) => {
-                let mut cfg = base.clone();
-                set_key(&mut cfg, key, lambda);
+            (Parameter::Key { key, .. }, Some((base_coefficients, base))) => {
+                let (mut coefficients, mut cfg) = (base_coefficients.clone(), base.clone());
+                set_key(&mut coefficients, &mut cfg, key, lambda);
+                if !(lambda.is_finite() && lambda > 0.0) && key == "operating.torque_nm" {
+                    return Err(self.bad(lambda, "the torque must be positive".into()));
+                }
                 cfg.validate()
                     .map_err(|inv| self.bad(lambda, inv.message))?;
-                Ok(Cow::Owned(Model::new(coefficients, &cfg)))
+                Ok(Cow::Owned(Model::new(&coefficients, &cfg)))
             }
             _ => Ok(Cow::Borrowed(&self.model)),
         }

@@ -3,7 +3,7 @@
 //! period-doubling cascade — and the Feigenbaum ratios (model §11).
 
 use super::branch::{follow, start, Branch, Settings};
-use super::gear::{key_value, GearFamily, Parameter};
+use super::gear::{check_key, key_value, GearFamily, Parameter};
 use super::newton::NewtonError;
 use super::switch::{feigenbaum_ratios, follow_cascade};
 use crate::config::DynamicsConfig;
@@ -89,7 +89,9 @@ pub fn run(
         None => (Parameter::Omega, req.omega),
         Some(key) => {
             let p = Parameter::key(key, req.omega).map_err(RunError::Parameter)?;
-            let v = key_value(cfg, key).ok_or_else(|| RunError::Parameter(key.clone()))?;
+            check_key(coefficients, cfg, key).map_err(RunError::Parameter)?;
+            let v = key_value(coefficients, cfg, key)
+                .ok_or_else(|| RunError::Parameter(key.clone()))?;
             (p, v)
         }
     };

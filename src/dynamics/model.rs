@@ -107,7 +107,8 @@ pub fn piece_of(p: f64, dp: f64) -> Piece {
 }
 
 impl Model {
-    /// The model of a grid point from its coefficients and the `[dynamics]` table.
+    /// The model of a grid point from its coefficients and the `[dynamics]` table (f_a and
+    /// f_m as [`Coefficients::static_load`] gives them: the table's, or the physical keys').
     pub fn new(coeffs: &Coefficients, cfg: &DynamicsConfig) -> Model {
         let one_dof = cfg.model == DynamicsModel::OneDof;
         let (k, g) = (&coeffs.kbar, &coeffs.gbar);
@@ -117,10 +118,11 @@ impl Model {
             .map(|i| [at(&k.a, i), at(&k.b, i), at(&g.a, i), at(&g.b, i)])
             .collect();
         let table = ForcingTable::new(k.a0, g.a0, &harmonics);
+        let (f_a, f_m) = coeffs.static_load(cfg);
         Model {
             one_dof,
-            f_a: cfg.f_a,
-            f_m: cfg.f_m,
+            f_a,
+            f_m,
             two_zeta: 2.0 * cfg.zeta_m,
             k_s: cfg.support_stiffness,
             c_s: cfg.support_damping,

@@ -8,7 +8,7 @@
 
 use super::cache::{chain_cached, CacheOutcome};
 use super::chain::{ChainError, ChainResult};
-use crate::config::{CoefficientSource, SweepFile, Variant};
+use crate::config::{CoefficientSource, DynamicsConfig, SweepFile, Variant};
 use crate::fourier::{self, FourierError, FourierSeries};
 use crate::gear::{Blanks, GearPair, GeometryError, MeshCycle};
 use serde::{Deserialize, Serialize};
@@ -30,6 +30,20 @@ pub enum CoefficientsError {
     NonFinite {
         /// Which value, and for the chain the contact that produced it.
         what: String,
+    },
+    /// The f_a or f_m the physical half backlash and transmission error give is out of range.
+    #[error(
+        "the physical keys give f_a = {f_a:.4}, f_m = {f_m:.4} (model §14), and {key} {message}"
+    )]
+    StaticLoad {
+        /// The dimensionless key out of range.
+        key: String,
+        /// Why.
+        message: String,
+        /// f_a = F_pm/(k_m b).
+        f_a: f64,
+        /// f_m = e1/b.
+        f_m: f64,
     },
     /// Ω outside the speeds the follow-omega table spans (it is never extrapolated).
     #[error(
@@ -112,8 +126,11 @@ pub struct Coefficients {
     pub omega_n_rad_per_s: f64,
     /// Static mesh force F_pm = T_p / r_pb, N.
     pub f_pm_n: f64,
-    /// Half backlash b = F_pm / (f_a k_m), m (the length scale).
+    /// Half backlash b, m (the length scale): `dynamics.half_backlash_um` when given, else
+    /// F_pm / (f_a k_m).
     pub backlash_half_m: f64,
+    /// Pinion torque T_p the scales are built at, N m (`operating.torque_nm`).
+    pub torque_nm: f64,
 }
 
 impl Coefficients {
@@ -267,6 +284,10 @@ impl Coefficients {
         let blanks = Blanks::new(g, &sweep.solids);
         let (mp, mg) = blanks.mass_ratios();
         let f_pm = sweep.operating.torque_nm / g.r_b[0];
+        let backlash = match sweep.dynamics.half_backlash_um {
+            Some(b_um) => b_um * 1e-6,
+            None => f_pm / (sweep.dynamics.f_a * k_m),
+        };
         Coefficients {
             source: source.to_string(),
             kbar,
@@ -278,9 +299,72 @@ impl Coefficients {
             m_e_kg: blanks.m_e,
             omega_n_rad_per_s: (k_m / blanks.m_e).sqrt(),
             f_pm_n: f_pm,
-            backlash_half_m: f_pm / (sweep.dynamics.f_a * k_m),
+            backlash_half_m: backlash,
+            torque_nm: sweep.operating.torque_nm,
         }
     }
+
+    /// The static load and transmission error the model reads (model §14): `cfg`'s f_a and
+    /// f_m, or from the physical keys — f_a = F_pm/(k_m b) with `half_backlash_um`, f_m = e1/b
+    /// with `transmission_error_um`, b the physical half backlash or F_pm/(f_a k_m) at `cfg`'s
+    /// f_a. Without the physical keys exactly `(cfg.f_a, cfg.f_m)`.
+    pub fn static_load(&self, cfg: &DynamicsConfig) -> (f64, f64) {
+        let b = match cfg.half_backlash_um {
+            Some(b_um) => b_um * 1e-6,
+            None => self.f_pm_n / (cfg.f_a * self.k_mean_n_per_m),
+        };
+        let f_a = match cfg.half_backlash_um {
+            Some(_) => self.f_pm_n / (self.k_mean_n_per_m * b),
+            None => cfg.f_a,
+        };
+        let f_m = match cfg.transmission_error_um {
+            Some(e_um) => e_um * 1e-6 / b,
+            None => cfg.f_m,
+        };
+        (f_a, f_m)
+    }
+
+    /// The same coefficients at pinion torque `torque_nm`: F_pm in proportion, the half
+    /// backlash kept when physical (`physical_backlash`), else F_pm/(f_a k_m) at `f_a`. Only
+    /// the scales move: k̄ and ḡ are those of the torque they were built at, which is right
+    /// for the tooth-only and explicit sources, not for a chain with an oil film.
+    pub fn at_torque(&self, torque_nm: f64, physical_backlash: bool, f_a: f64) -> Coefficients {
+        let f_pm = self.f_pm_n * torque_nm / self.torque_nm;
+        Coefficients {
+            f_pm_n: f_pm,
+            backlash_half_m: if physical_backlash {
+                self.backlash_half_m
+            } else {
+                f_pm / (f_a * self.k_mean_n_per_m)
+            },
+            torque_nm,
+            ..self.clone()
+        }
+    }
+}
+
+/// Write the f_a and f_m of the physical keys (`dynamics.half_backlash_um`,
+/// `dynamics.transmission_error_um`, model §14) into `sweep.dynamics`, so that everything that
+/// reads the table (the model, its initial state, the flash record, the stored plan) sees the
+/// values the torque gives. A sweep without them is left as it is.
+pub fn resolve_static_load(sweep: &mut SweepFile) -> Result<(), CoefficientsError> {
+    let d = &sweep.dynamics;
+    if d.half_backlash_um.is_none() && d.transmission_error_um.is_none() {
+        return Ok(());
+    }
+    let c = Coefficients::tooth_only(sweep)?;
+    let (f_a, f_m) = c.static_load(&sweep.dynamics);
+    sweep.dynamics.f_a = f_a;
+    sweep.dynamics.f_m = f_m;
+    sweep
+        .dynamics
+        .validate()
+        .map_err(|inv| CoefficientsError::StaticLoad {
+            key: inv.key,
+            message: inv.message,
+            f_a,
+            f_m,
+        })
 }
 
 #[cfg(test)]
@@ -311,6 +395,103 @@ mod tests {
         let mut c = Coefficients::tooth_only(&sweep).unwrap();
         c.gbar.a.push(f64::INFINITY);
         assert!(c.check_finite().unwrap_err().to_string().contains("gbar"));
+    }
+
+    fn physical(extra: &str) -> SweepFile {
+        let mut s = SweepFile::from_toml_str(&format!(
+            "name = \"t\"\n[dynamics]\nhalf_backlash_um = 50.0\ntransmission_error_um = 2.5\n{extra}"
+        ))
+        .unwrap();
+        resolve_static_load(&mut s).unwrap();
+        s
+    }
+
+    /// Model §14: at a physical half backlash b, f_a = F_pm/(k_m b) with F_pm = T/r_b1 —
+    /// twice the torque, twice f_a — and f_m = e1/b stays; the model reads those values.
+    #[test]
+    fn f_a_follows_the_torque_at_a_physical_backlash() {
+        let one = physical("[operating]\ntorque_nm = 2400.0\n");
+        let two = physical("[operating]\ntorque_nm = 4800.0\n");
+        let ratio = two.dynamics.f_a / one.dynamics.f_a;
+        assert!((ratio - 2.0).abs() < 1e-12, "{ratio}");
+        assert_eq!(one.dynamics.f_m, two.dynamics.f_m);
+        assert!(
+            (one.dynamics.f_m - 0.05).abs() < 1e-12,
+            "{}",
+            one.dynamics.f_m
+        );
+        let c = Coefficients::from_sweep(&two).unwrap();
+        assert!((c.backlash_half_m - 50e-6).abs() < 1e-18);
+        // by hand: F_pm = 4800 N m / r_b1, k_m the mean tooth stiffness
+        let f_a = 4800.0 / 0.095_869_746_944 / (c.k_mean_n_per_m * 50e-6);
+        assert!(
+            (two.dynamics.f_a - f_a).abs() / f_a < 1e-9,
+            "{}",
+            two.dynamics.f_a
+        );
+        let m = crate::dynamics::Model::new(&c, &two.dynamics);
+        let m_file = crate::dynamics::Model::new(
+            &c,
+            &SweepFile::from_toml_str(&format!(
+                "name = \"t\"\n[dynamics]\nf_a = {}\nf_m = {}\n",
+                two.dynamics.f_a, two.dynamics.f_m
+            ))
+            .unwrap()
+            .dynamics,
+        );
+        assert_eq!(format!("{m:?}"), format!("{m_file:?}"));
+        // resolving twice changes nothing
+        let mut again = two.clone();
+        resolve_static_load(&mut again).unwrap();
+        assert_eq!(again, two);
+    }
+
+    /// A transmission error alone: f_m = e1/b with b = F_pm/(f_a k_m), which follows the
+    /// torque, so f_m does too (twice the torque, half f_m).
+    #[test]
+    fn f_m_follows_the_torque_through_the_derived_backlash() {
+        let at = |t: f64| {
+            let mut s = SweepFile::from_toml_str(&format!(
+                "name = \"t\"\n[operating]\ntorque_nm = {t}\n[dynamics]\ntransmission_error_um = 10.0\n"
+            ))
+            .unwrap();
+            resolve_static_load(&mut s).unwrap();
+            s.dynamics
+        };
+        let (a, b) = (at(2400.0), at(4800.0));
+        assert_eq!((a.f_a, b.f_a), (0.1, 0.1));
+        assert!((a.f_m / b.f_m - 2.0).abs() < 1e-12, "{} {}", a.f_m, b.f_m);
+    }
+
+    /// f_a beside a physical half backlash (or f_m beside a transmission error) is refused
+    /// naming both keys, in the file, as a `--set` and as a grid axis; so is an f_a the
+    /// backlash puts out of range.
+    #[test]
+    fn a_physical_key_and_its_dimensionless_one_are_refused_together() {
+        let both = [
+            "[dynamics]\nhalf_backlash_um = 50.0\nf_a = 0.1\n",
+            "[dynamics]\ntransmission_error_um = 5.0\nf_m = 0.1\n",
+            "[dynamics]\nhalf_backlash_um = 50.0\n[grid]\n\"dynamics.f_a\" = [0.1, 0.2]\n",
+        ];
+        for extra in both {
+            let e = SweepFile::from_toml_str(&format!("name = \"t\"\n{extra}"))
+                .unwrap_err()
+                .to_string();
+            let named = (e.contains("half_backlash_um") && e.contains("f_a"))
+                || (e.contains("transmission_error_um") && e.contains("f_m"));
+            assert!(named, "{e}");
+        }
+        let mut tree: toml::Table = "name = \"t\"\n[dynamics]\nhalf_backlash_um = 50.0\n"
+            .parse()
+            .unwrap();
+        crate::config::apply_override(&mut tree, "dynamics.f_a=0.2").unwrap();
+        assert!(crate::config::from_tree("t", tree).is_err());
+        let mut tiny = SweepFile::from_toml_str(
+            "name = \"t\"\n[operating]\ntorque_nm = 1e-3\n[dynamics]\nhalf_backlash_um = 1e4\n",
+        )
+        .unwrap();
+        let e = resolve_static_load(&mut tiny).unwrap_err().to_string();
+        assert!(e.contains("dynamics.f_a") && e.contains("model §14"), "{e}");
     }
 
     #[test]

@@ -15,5 +15,5 @@ pub mod table;
 
 pub use cache::CacheOutcome;
 pub use chain::{ChainError, ChainResult};
-pub use coefficients::{Coefficients, CoefficientsError};
+pub use coefficients::{resolve_static_load, Coefficients, CoefficientsError};
 pub use speed::SpeedCoefficients;

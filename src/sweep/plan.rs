@@ -88,6 +88,17 @@ pub enum PlanError {
     /// The sweep text stored in a plan file no longer reads.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// The physical half backlash or transmission error of a grid point gives no valid f_a or
+    /// f_m (or its gear pair no scales).
+    #[error("grid point {point} ({values}): {source}")]
+    StaticLoad {
+        /// Grid point index.
+        point: usize,
+        /// The values of that point, `key=value, …`.
+        values: String,
+        /// Why.
+        source: crate::mesh::CoefficientsError,
+    },
 }
 
 /// One point of the parameter grid, resolved once when the sweep is planned: its values and
@@ -342,7 +353,12 @@ fn resolve_point(
         })?;
     }
     let file = loaded.path.display().to_string();
-    let sweep = config::from_tree(&file, tree).map_err(point_error)?;
+    let mut sweep = config::from_tree(&file, tree).map_err(point_error)?;
+    crate::mesh::resolve_static_load(&mut sweep).map_err(|source| PlanError::StaticLoad {
+        point: g,
+        values: label.clone(),
+        source,
+    })?;
     Ok(GridPoint {
         label,
         values,

@@ -226,8 +226,16 @@ fn documented_limits_are_the_constants() {
 
 /// Rows of sweeps/README.md whose default cell says where the value comes from instead of
 /// stating it (each with why); every other row's default must be the code's.
-const DESCRIBED_DEFAULTS: [(&str, &str); 8] = [
+const DESCRIBED_DEFAULTS: [(&str, &str); 10] = [
     ("basins.points", "none: a [basins] gives points or samples"),
+    (
+        "dynamics.half_backlash_um",
+        "none: f_a is the file's when unset",
+    ),
+    (
+        "dynamics.transmission_error_um",
+        "none: f_m is the file's when unset",
+    ),
     ("basins.samples", "none: a [basins] gives points or samples"),
     (
         "tehl.point.levels",

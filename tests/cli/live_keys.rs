@@ -333,6 +333,77 @@ fn tooth_only_dynamics_read_no_chain_no_oil_and_no_flash() {
     live_key_changes_it(Reader::Sweep, TOOTH_ONLY, "dynamics.f_m", "0.05");
 }
 
+const PHYSICAL_BACKLASH: &[(&str, &str)] = &[("dynamics.half_backlash_um", "60.0")];
+
+/// With a physical half backlash (model §14) the torque moves f_a, so it is live in the tooth-only dynamics; every key called inert still changes
+/// nothing.
+#[test]
+fn a_physical_backlash_makes_the_torque_live_in_the_dynamics() {
+    let tree = live::resolved_tree(&validated(&config(TOOTH_ONLY)));
+    assert!(live::inert_in(&tree, Reader::Orbit, "operating.torque_nm").is_some());
+    inert_keys_change_nothing(Reader::Orbit, PHYSICAL_BACKLASH, 80);
+    live_key_changes_it(
+        Reader::Orbit,
+        PHYSICAL_BACKLASH,
+        "operating.torque_nm",
+        "2400.0",
+    );
+    live_key_changes_it(
+        Reader::Sweep,
+        PHYSICAL_BACKLASH,
+        "operating.torque_nm",
+        "2400.0",
+    );
+    live_key_changes_it(
+        Reader::Orbit,
+        PHYSICAL_BACKLASH,
+        "dynamics.half_backlash_um",
+        "40.0",
+    );
+}
+
+/// A torque grid is planned with a physical backlash (each point its own f_a), refused as
+/// inert without one, and a grid axis over f_a beside the backlash is refused naming both.
+#[test]
+fn a_torque_grid_needs_a_physical_backlash() {
+    let tmp = tempfile::tempdir().unwrap();
+    let grid = "[grid]\n\"operating.torque_nm\" = [2400.0, 4800.0]\n";
+    let plain = write_file(
+        tmp.path(),
+        "plain.toml",
+        &format!("name = \"plain\"\n{grid}"),
+    );
+    let o = gearsweep().args(["plan", &plain]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr_of(&o));
+    assert!(
+        stderr_of(&o).contains("operating.torque_nm"),
+        "{}",
+        stderr_of(&o)
+    );
+    let physical = write_file(
+        tmp.path(),
+        "physical.toml",
+        &format!("name = \"physical\"\n[dynamics]\nhalf_backlash_um = 60.0\n{grid}"),
+    );
+    run_ok(&["plan", &physical]);
+    let loaded = config::load(std::path::Path::new(&physical), &[]).unwrap();
+    let plan = gearsweep::sweep::Plan::new(&loaded).unwrap();
+    let f_a: Vec<f64> = plan.grid.iter().map(|g| g.sweep.dynamics.f_a).collect();
+    assert!((f_a[1] / f_a[0] - 2.0).abs() < 1e-12, "{f_a:?}");
+    let both = write_file(
+        tmp.path(),
+        "both.toml",
+        "name = \"both\"\n[dynamics]\nhalf_backlash_um = 60.0\n[grid]\n\"dynamics.f_a\" = [0.1, 0.2]\n",
+    );
+    let o = gearsweep().args(["plan", &both]).output().unwrap();
+    let err = stderr_of(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("dynamics.f_a") && err.contains("half_backlash_um"),
+        "{err}"
+    );
+}
+
 #[test]
 fn the_one_dof_model_reads_no_bearing_and_explicit_harmonics_only_when_explicit() {
     inert_keys_change_nothing(Reader::Orbit, EXPLICIT_1DOF, 80);

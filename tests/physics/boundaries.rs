@@ -226,6 +226,61 @@ fn fold_curves_depend_on_f_m_over_f_a_only() {
     assert!(checked >= 4, "only {checked} fold points compared");
 }
 
+/// The similarity of model §14 through the torque: at a physical half backlash b and
+/// transmission error e1 (chosen so that the file's torque gives f_a 0.1, f_m 0.05),
+/// f_a = F_pm/(k_m b) ∝ T and f_m = e1/b, so the fold curves in (Ω, T) are those in (Ω, f_m)
+/// at f_a 0.1 with f_m = 0.05 · T0/T: every fold point of the torque map is a crossing of the
+/// f_m map's folds at the rescaled value, to 1e-6 in Ω.
+#[test]
+fn fold_curves_in_torque_are_the_f_m_curves_rescaled() {
+    let sweep = seed_pair();
+    let fm = request("dynamics.f_m", 0.05, (0.60, 0.66), (0.04, 0.056), &[0.05]);
+    let (m_fm, plane_fm) = run(&sweep, &fm);
+    let c = Coefficients::from_sweep(&sweep).unwrap();
+    let t0 = sweep.operating.torque_nm;
+    let b_um = c.f_pm_n / (sweep.dynamics.f_a * c.k_mean_n_per_m) * 1e6;
+    let mut torque_sweep = seed_pair();
+    torque_sweep.dynamics.half_backlash_um = Some(b_um);
+    torque_sweep.dynamics.transmission_error_um = Some(0.05 * b_um);
+    gearsweep::mesh::resolve_static_load(&mut torque_sweep).unwrap();
+    assert!(
+        (torque_sweep.dynamics.f_a - 0.1).abs() < 1e-9,
+        "{}",
+        torque_sweep.dynamics.f_a
+    );
+    assert!(
+        (torque_sweep.dynamics.f_m - 0.05).abs() < 1e-9,
+        "{}",
+        torque_sweep.dynamics.f_m
+    );
+    let window = (t0 * 0.05 / 0.056, t0 * 0.05 / 0.04);
+    let req = request("operating.torque_nm", t0, (0.60, 0.66), window, &[t0]);
+    let (m_t, _) = run(&torque_sweep, &req);
+    let mut checked = 0;
+    for curve in m_t.curves.iter().filter(|c| c.kind == CurveKind::Fold) {
+        for p in curve.points.iter().step_by(2) {
+            let v = 0.05 * t0 / p.value;
+            // inside the f_m window, off its edges (where its curves end)
+            if !(0.0405..=0.0555).contains(&v) {
+                continue;
+            }
+            let got = omegas_at(&plane_fm, &m_fm.curves, CurveKind::Fold, v);
+            let d = got
+                .iter()
+                .map(|g| (g - p.omega).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                d < 1e-6,
+                "T = {} N m: fold at Omega {}; the f_m map at {v} has folds at {got:?}",
+                p.value,
+                p.omega
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 4, "only {checked} fold points compared");
+}
+
 /// The P-1 kinds the brute force sees on its stable branches.
 const SEEN: [CurveKind; 3] = [
     CurveKind::Fold,

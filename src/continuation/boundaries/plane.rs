@@ -1,5 +1,6 @@
-//! The gear model over a plane (Ω, μ) of model §14: μ one of the `[dynamics]` keys the model
-//! reads directly ([`PARAMETER_KEYS`]). A point of the plane is the one-parameter family in Ω
+//! The gear model over a plane (Ω, μ) of model §14: μ one of the continuation keys
+//! ([`PARAMETER_KEYS`]: the `[dynamics]` keys the model reads directly, the physical half
+//! backlash and transmission error, the torque through them). A point of the plane is the one-parameter family in Ω
 //! of [`GearFamily`] with the key set to μ, so every flow, monodromy and orbit scan is the one
 //! the one-parameter continuation uses at that μ (model §11).
 //!
@@ -9,7 +10,7 @@
 
 use crate::config::DynamicsConfig;
 use crate::continuation::family::{Family, Flow, FlowError, Measures};
-use crate::continuation::gear::{set_key, GearFamily, Parameter, PARAMETER_KEYS};
+use crate::continuation::gear::{check_key, set_key, GearFamily, Parameter, PARAMETER_KEYS};
 use crate::mesh::Coefficients;
 
 /// The rectangle of the plane a map covers.
@@ -64,6 +65,7 @@ impl Plane {
                 PARAMETER_KEYS.join(", ")
             ));
         }
+        check_key(coefficients, cfg, key)?;
         Ok(Plane {
             coefficients: coefficients.clone(),
             base: cfg.clone(),
@@ -87,22 +89,26 @@ impl Plane {
         self.scale
     }
 
-    /// The `[dynamics]` table with the key at μ.
-    pub fn config(&self, mu: f64) -> DynamicsConfig {
-        let mut cfg = self.base.clone();
-        set_key(&mut cfg, &self.key, mu);
-        cfg
+    /// The coefficients and `[dynamics]` table with the key at μ.
+    pub fn inputs(&self, mu: f64) -> (Coefficients, DynamicsConfig) {
+        let (mut coefficients, mut cfg) = (self.coefficients.clone(), self.base.clone());
+        set_key(&mut coefficients, &mut cfg, &self.key, mu);
+        (coefficients, cfg)
     }
 
     /// The one-parameter family in Ω at μ (refused when the table does not validate).
     pub fn at(&self, mu: f64) -> Result<GearFamily, FlowError> {
-        let cfg = self.config(mu);
-        cfg.validate().map_err(|inv| FlowError::Parameter {
+        let (coefficients, cfg) = self.inputs(mu);
+        let bad = |message: String| FlowError::Parameter {
             name: self.key.clone(),
             lambda: mu,
-            message: inv.message,
-        })?;
-        Ok(GearFamily::new(&self.coefficients, &cfg, Parameter::Omega))
+            message,
+        };
+        if !(mu.is_finite() && mu > 0.0) && self.key == "operating.torque_nm" {
+            return Err(bad("the torque must be positive".into()));
+        }
+        cfg.validate().map_err(|inv| bad(inv.message))?;
+        Ok(GearFamily::new(&coefficients, &cfg, Parameter::Omega))
     }
 
     /// The shooting dimension (4 for the 5-DOF model, 2 for the 1-DOF).

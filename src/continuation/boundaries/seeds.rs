@@ -62,9 +62,9 @@ fn branch_from(
     window: &Window,
     (from, to): (f64, f64),
 ) -> Result<Branch, String> {
-    let cfg = plane.config(value);
+    let (coefficients, cfg) = plane.inputs(value);
     let family = plane.at(value).map_err(|e| e.to_string())?;
-    let model = Model::new(plane.coefficients(), &cfg);
+    let model = Model::new(&coefficients, &cfg);
     let settings = OrbitSettings::from_config(&cfg);
     let o = orbit_at(&model, &settings, from, &initial_state(&cfg));
     if o.class != OrbitClass::Periodic {
