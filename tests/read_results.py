@@ -1,6 +1,9 @@
 """Read a gearsweep results.h5 with h5py as a user would, and check it against the table in
 docs/results-layout.md: every documented dataset exists with the documented type and shape,
-and the root attributes are UTF-8 strings. Usage: read_results.py RESULTS_H5 LAYOUT_MD G B N"""
+and the root attributes are UTF-8 strings. The row `/<grid key>` stands for one dataset per
+grid key (root attribute `grid_keys`): the key's values, f64 for a numeric axis (those of
+`/grid/values`) and str otherwise, each named in the `coordinates` attribute of the root
+datasets along G. Usage: read_results.py RESULTS_H5 LAYOUT_MD G B N"""
 import re
 import sys
 
@@ -27,11 +30,40 @@ types = {"f64": np.float64, "u8": np.uint8, "u32": np.uint32, "u64": np.uint64, 
          "str": object}
 per_branch = {"/branch", "/poincare_index", "/floquet_index", "/re_im"}
 
-rows = re.findall(r"^\| `(/[^`]+)` \| (\w+) \| ([\w,]+) \| ([^\n]*)", open(layout).read(), re.M)
+rows = re.findall(r"^\| `(/[^`]+)` \| (\w+(?: or \w+)?) \| ([\w,]+) \| ([^\n]*)",
+                  open(layout).read(), re.M)
 assert len(rows) > 25, f"only {len(rows)} documented datasets parsed"
 documented = set()
 optional = "only with `dynamics.record.flash`"
+keys = [str(k) for k in f.attrs["grid_keys"]]
+assert len(keys) == sizes["K"], (keys, sizes["K"])
+
+
+def check_grid_coordinates(typ, shape):
+    """The `/<grid key>` row: one coordinate dataset per grid key."""
+    assert shape == "G", shape
+    allowed = [types[t] for t in typ.split(" or ")]
+    labels = [dict(p.split("=", 1) for p in s.split(", ")) for s in f["grid"].attrs["labels"]
+              if keys]
+    for k, key in enumerate(keys):
+        documented.add(key)
+        d = f[key]
+        assert d.shape == (G,), f"/{key}: shape {d.shape}"
+        assert any(d.dtype == t for t in allowed), f"/{key}: dtype {d.dtype}, documented {typ}"
+        assert "CLASS" not in d.attrs, f"/{key} must not be a dimension scale"
+        column = f["grid/values"][:, k]
+        if d.dtype == np.float64:
+            assert np.array_equal(d[:], column, equal_nan=True), (key, d[:], column)
+        else:
+            assert np.all(np.isnan(column)), f"/{key} is text but /grid/values has numbers"
+            text = [v.decode() for v in d[:]]
+            assert [l[key].strip('"') for l in labels] == text, (key, text, labels)
+
+
 for name, typ, shape, meaning in rows:
+    if name == "/<grid key>":
+        check_grid_coordinates(typ, shape)
+        continue
     documented.add(name.lstrip("/"))
     if optional in meaning and name not in f:
         continue
@@ -56,6 +88,21 @@ for a in ["format", "gearsweep_version", "sweep_name", "identity", "sweep_text"]
 assert f.attrs["format"] == "gearsweep-results-1"
 assert list(f.attrs["branches"]) == ["up", "down"][:B] or B == 1
 assert f.attrs["complete"] == 1
+
+
+def along_grid_point(d):
+    """Whether d's first dimension is attached to /grid_point (read from DIMENSION_LIST itself:
+    h5py's d.dims cannot name these scales, whose CLASS is null-padded, not null-terminated)."""
+    dims = d.attrs.get("DIMENSION_LIST")
+    return dims is not None and any(f[r].name == "/grid_point" for r in dims[0])
+
+
+# every root dataset along G names the grid keys' coordinates (none without a grid)
+assert all(along_grid_point(f[key]) for key in keys), "grid key coordinates not along G"
+for name, d in f.items():
+    if isinstance(d, h5py.Dataset) and name not in keys and along_grid_point(d):
+        want = " ".join(keys) if keys else None
+        assert d.attrs.get("coordinates") == want, (name, d.attrs.get("coordinates"), want)
 labels = f["grid"].attrs["labels"]
 assert len(labels) == G and all(isinstance(s, str) for s in labels)
 assert np.all(np.diff(f["omega"][:]) > 0)

@@ -10,8 +10,15 @@
 //! N → `omega`, R → `poincare_index`, M → `floquet_index`, the (p̄, p̄′) pair → `poincare_var`,
 //! the (re, im) pair → `re_im`, the 10 states → `state`, K → `grid/key`, Hk, Hg →
 //! `coefficients/kbar_order`, `coefficients/gbar_order`.
+//!
+//! Each grid key is also an auxiliary coordinate along `grid_point` ([`grid_coordinates`]):
+//! a dataset `/<key>` at the root (f64, or UTF-8 text for an axis that is not numeric),
+//! attached to `grid_point` but no dimension scale itself, and named in the `coordinates`
+//! attribute of every root dataset along `grid_point` (the CF convention xarray reads), so
+//! that `ds.sel(grid_point=ds["dynamics.f_m"] == 0.1)` selects by a key's value.
 
 use super::columns::{Column, Values};
+use super::results::GridAxis;
 use super::{h5err, IoError};
 use hdf5::types::{FixedAscii, VarLenArray, VarLenUnicode};
 use hdf5::ObjectReference1;
@@ -39,9 +46,12 @@ enum Coord {
     Index(usize),
     /// Text labels.
     Text(Vec<String>),
+    /// Numbers (a grid key's values).
+    Number(Vec<f64>),
 }
 
-/// A coordinate (dimension scale) by its path, and what it holds.
+/// A coordinate (a dimension scale, or a grid key's auxiliary coordinate) by its path, and
+/// what it holds.
 struct Scale {
     path: String,
     coord: Coord,
@@ -58,12 +68,15 @@ fn scale(path: &str, coord: Coord) -> Scale {
 type Attachments = Vec<(String, Vec<String>)>;
 
 /// Write the dimension scales of a results file whose datasets are all written: the
-/// coordinates (`grid_point`, `branch`, the index and name axes), then `DIMENSION_LIST` on
-/// every dataset and `REFERENCE_LIST` on every scale.
+/// coordinates (`grid_point`, `branch`, the index and name axes) and each grid key's
+/// auxiliary coordinate (`grid_axes`, one per key of `grid_keys`), then `DIMENSION_LIST` on
+/// every dataset, `REFERENCE_LIST` on every scale and `coordinates` on every root dataset
+/// along `grid_point`.
 pub fn attach_all(
     file: &hdf5::File,
     branches: &[String],
     grid_keys: &[String],
+    grid_axes: &[GridAxis],
     basin_components: &[String],
     path: &Path,
 ) -> Result<(), IoError> {
@@ -111,12 +124,85 @@ pub fn attach_all(
         write_coord(file, s, path)?;
         mark_scale(file, &s.path, path)?;
     }
-    let attached = attachments(file, path)?;
+    let aux = grid_coordinates(file, grid_keys, grid_axes, g, path)?;
+    for s in &aux {
+        write_coord(file, s, path)?;
+    }
+    let mut attached = attachments(file, path)?;
+    attached.extend(
+        aux.iter()
+            .map(|s| (s.path.clone(), vec!["grid_point".into()])),
+    );
     for (ds, dims) in &attached {
         write_dimension_list(file, ds, dims, path)?;
     }
     for s in &scales {
         write_reference_list(file, &s.path, &attached, path)?;
+    }
+    write_coordinates_attr(file, grid_keys, &attached, path)
+}
+
+/// The auxiliary coordinates of the grid keys, `/<key>` [G] each: checked to be one per key,
+/// G long, and a name that is a plain root dataset not taken by another.
+fn grid_coordinates(
+    file: &hdf5::File,
+    keys: &[String],
+    axes: &[GridAxis],
+    g: usize,
+    path: &Path,
+) -> Result<Vec<Scale>, IoError> {
+    let bad = |message: String| IoError::Layout {
+        path: path.display().to_string(),
+        message,
+    };
+    if keys.len() != axes.len() {
+        return Err(bad(format!(
+            "{} grid keys but {} grid axes",
+            keys.len(),
+            axes.len()
+        )));
+    }
+    keys.iter()
+        .zip(axes)
+        .map(|(key, axis)| {
+            let (coord, n) = match axis {
+                GridAxis::Number(v) => (Coord::Number(v.clone()), v.len()),
+                GridAxis::Text(v) => (Coord::Text(v.clone()), v.len()),
+            };
+            if n != g {
+                return Err(bad(format!(
+                    "grid key {key:?}: {n} values for {g} grid points"
+                )));
+            }
+            let plain = !key.is_empty() && !key.contains(['/', ' ', '\t', '\0']) && key != ".";
+            if !plain || file.link_exists(key) {
+                return Err(bad(format!(
+                    "grid key {key:?} cannot name a coordinate dataset at the root"
+                )));
+            }
+            Ok(scale(key, coord))
+        })
+        .collect()
+}
+
+/// `coordinates` = the grid keys, space-separated, on every root dataset along `grid_point`
+/// but the keys' own coordinates (none without a grid).
+fn write_coordinates_attr(
+    file: &hdf5::File,
+    grid_keys: &[String],
+    attached: &Attachments,
+    path: &Path,
+) -> Result<(), IoError> {
+    if grid_keys.is_empty() {
+        return Ok(());
+    }
+    let names = grid_keys.join(" ");
+    for (ds, dims) in attached {
+        let at_root = !ds.contains('/');
+        if at_root && !grid_keys.contains(ds) && dims.iter().any(|d| d == "grid_point") {
+            let d = file.dataset(ds).map_err(h5err(path))?;
+            super::attr_str(&d, "coordinates", &names, path)?;
+        }
     }
     Ok(())
 }
@@ -142,10 +228,11 @@ const CREATED: [&str; 16] = [
 ];
 
 /// Undo [`attach_all`] on a file being merged into again (its shapes may have changed): the
-/// created coordinates go, `omega` is a plain dataset again, no dataset keeps its
-/// `DIMENSION_LIST`. Then [`attach_all`] can run afresh.
-pub fn detach_all(file: &hdf5::File, path: &Path) -> Result<(), IoError> {
-    for c in CREATED {
+/// created coordinates and those of `grid_keys` go, `omega` is a plain dataset again, no
+/// dataset keeps its `DIMENSION_LIST` or `coordinates`. Then [`attach_all`] can run afresh.
+pub fn detach_all(file: &hdf5::File, grid_keys: &[String], path: &Path) -> Result<(), IoError> {
+    let keys = grid_keys.iter().map(String::as_str);
+    for c in CREATED.into_iter().chain(keys) {
         if link_exists(file, c) {
             file.unlink(c).map_err(h5err(path))?;
         }
@@ -171,7 +258,13 @@ pub fn detach_all(file: &hdf5::File, path: &Path) -> Result<(), IoError> {
         let Ok(ds) = file.dataset(&name) else {
             continue;
         };
-        for a in ["DIMENSION_LIST", "REFERENCE_LIST", "CLASS", "NAME"] {
+        for a in [
+            "DIMENSION_LIST",
+            "REFERENCE_LIST",
+            "CLASS",
+            "NAME",
+            "coordinates",
+        ] {
             if ds.attr_names().map_err(h5err(path))?.iter().any(|n| n == a) {
                 ds.delete_attr(a).map_err(h5err(path))?;
             }
@@ -201,6 +294,9 @@ fn write_coord(file: &hdf5::File, s: &Scale, path: &Path) -> Result<(), IoError>
         Coord::Index(n) => {
             let v: Vec<u32> = (0..*n as u32).collect();
             Column::new(name, *n, &[], Values::U32(v)).write(&loc, path)
+        }
+        Coord::Number(v) => {
+            Column::new(name, v.len(), &[], Values::F64(v.clone())).write(&loc, path)
         }
         Coord::Text(labels) => {
             let v: Vec<VarLenUnicode> = labels
@@ -454,4 +550,48 @@ pub fn attach_named(
         write_reference_list(file, &s.path, &attached, path)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn keys(k: &[&str]) -> Vec<String> {
+        k.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn grid_key_coordinates_are_checked_before_anything_is_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.h5");
+        let file = hdf5::File::create(&path).unwrap();
+        Column::new("omega", 2, &[], Values::F64(vec![1.0, 2.0]))
+            .write(&file, &path)
+            .unwrap();
+        let fm = GridAxis::Number(vec![0.05, 0.1]);
+        let variant = GridAxis::Text(vec!["no-flash".into(), "thermal".into()]);
+        let ok = grid_coordinates(
+            &file,
+            &keys(&["chain.variant", "dynamics.f_m"]),
+            &[variant.clone(), fm.clone()],
+            2,
+            &path,
+        )
+        .unwrap();
+        assert_eq!(ok.len(), 2);
+        assert_eq!(ok[1].path, "dynamics.f_m");
+        assert!(matches!(&ok[0].coord, Coord::Text(t) if t[1] == "thermal"));
+        let one = std::slice::from_ref(&fm);
+        let refused = |k: &[&str], axes: &[GridAxis], g: usize| {
+            matches!(
+                grid_coordinates(&file, &keys(k), axes, g, &path),
+                Err(IoError::Layout { .. })
+            )
+        };
+        assert!(refused(&["dynamics.f_m"], one, 3), "G values");
+        assert!(refused(&["dynamics.f_m", "x.y"], one, 2), "one per key");
+        assert!(refused(&["omega"], one, 2), "a name taken");
+        assert!(refused(&["a/b"], one, 2), "not at the root");
+        assert!(refused(&["a b"], one, 2), "not one CF name");
+    }
 }

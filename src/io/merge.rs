@@ -388,7 +388,7 @@ impl ResultsWriter {
             }
         }
         if self.resumed {
-            super::dims::detach_all(&file, &tmp)?;
+            super::dims::detach_all(&file, &self.header.grid_keys, &tmp)?;
         }
         let merged = self.merged.iter().filter(|m| **m).count();
         attr_num(&file, "units_merged", merged as u64, &tmp)?;
@@ -415,7 +415,14 @@ impl ResultsWriter {
         }
         let h = &self.header;
         let components = h.basins.as_deref().unwrap_or(&[]);
-        super::dims::attach_all(&file, &h.branches, &h.grid_keys, components, &tmp)
+        super::dims::attach_all(
+            &file,
+            &h.branches,
+            &h.grid_keys,
+            &h.grid_axes,
+            components,
+            &tmp,
+        )
     }
 
     /// `/speed_rpm` [G, N]: the pinion speed of every Ω, n1 = Ω ω_n / z1 (model §9, the

@@ -41,6 +41,9 @@ pub struct ResultsHeader {
     pub grid_values: Vec<Vec<f64>>,
     /// Grid labels `key=value, …`, [G].
     pub grid_labels: Vec<String>,
+    /// Each grid key's value at every grid point, in `grid_keys` order: the coordinates
+    /// `/<key>` along `grid_point` ([`super::dims`]).
+    pub grid_axes: Vec<GridAxis>,
     /// Resolved sweep (JSON) per grid point.
     pub resolved_json: Vec<String>,
     /// Units in the plan.
@@ -56,6 +59,16 @@ pub struct ResultsHeader {
     /// A basin sweep's spanned components (`basins.components`), None otherwise: its file has
     /// the basin datasets ([`super::basins::BasinResults`]) instead of the per-branch records.
     pub basins: Option<Vec<String>>,
+}
+
+/// One grid key's value at every grid point [G]: a coordinate along `grid_point`, numbers
+/// when every value of the axis is one (integers widened), text otherwise.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GridAxis {
+    /// A numeric axis (`/<key>` f64).
+    Number(Vec<f64>),
+    /// Any other axis: strings as they are, other values as their TOML text (`/<key>` str).
+    Text(Vec<String>),
 }
 
 /// What a results file says about its merge.

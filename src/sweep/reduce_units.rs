@@ -8,7 +8,7 @@ use super::plan::Plan;
 use super::SweepError;
 use crate::io::chunk::{chunk_path, ChunkRead};
 use crate::io::merge::ResultsWriter;
-use crate::io::results::ResultsHeader;
+use crate::io::results::{GridAxis, ResultsHeader};
 use std::path::PathBuf;
 
 /// What the reducer did.
@@ -103,6 +103,7 @@ pub(super) fn results_header(plan: &Plan) -> ResultsHeader {
         grid_keys: plan.grid_keys.clone(),
         grid_values: plan.grid.iter().map(|p| p.numeric_values()).collect(),
         grid_labels: plan.grid.iter().map(|p| p.label.clone()).collect(),
+        grid_axes: grid_axes(plan),
         resolved_json: plan
             .grid
             .iter()
@@ -126,5 +127,64 @@ pub(super) fn results_header(plan: &Plan) -> ResultsHeader {
             .then(|| plan.grid[0].sweep.basins.as_ref())
             .flatten()
             .map(|b| b.components.clone()),
+    }
+}
+
+/// Every grid key's values over the grid points, in `grid_keys` order.
+fn grid_axes(plan: &Plan) -> Vec<GridAxis> {
+    (0..plan.grid_keys.len())
+        .map(|k| {
+            grid_axis(
+                &plan
+                    .grid
+                    .iter()
+                    .map(|p| p.values.get(k))
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect()
+}
+
+/// One grid key's values over the grid points (None where a point lacks it): numbers when
+/// every value is one (integers widened), text otherwise (strings as they are, other values
+/// as their TOML text, a missing one empty).
+fn grid_axis(values: &[Option<&toml::Value>]) -> GridAxis {
+    let number = |v: &toml::Value| v.as_float().or(v.as_integer().map(|i| i as f64));
+    match values.iter().map(|v| v.and_then(number)).collect() {
+        Some(n) => GridAxis::Number(n),
+        None => GridAxis::Text(
+            values
+                .iter()
+                .map(|v| match v {
+                    Some(toml::Value::String(s)) => s.clone(),
+                    Some(other) => other.to_string(),
+                    None => String::new(),
+                })
+                .collect(),
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grid_axis_is_numeric_only_when_every_value_is_a_number() {
+        let (i, f, s) = (
+            toml::Value::Integer(2),
+            toml::Value::Float(0.1),
+            toml::Value::String("thermal".into()),
+        );
+        assert_eq!(
+            grid_axis(&[Some(&i), Some(&f)]),
+            GridAxis::Number(vec![2.0, 0.1])
+        );
+        assert_eq!(
+            grid_axis(&[Some(&s), Some(&f), None]),
+            GridAxis::Text(vec!["thermal".into(), "0.1".into(), String::new()])
+        );
+        let b = toml::Value::Boolean(true);
+        assert_eq!(grid_axis(&[Some(&b)]), GridAxis::Text(vec!["true".into()]));
     }
 }
