@@ -1,6 +1,6 @@
-//! `gearsweep boundaries FILE --param KEY --from-value V --range LO:HI --omega A:B [--slices
-//! V1,V2,…] [--json] [--plot PNG] [--out DIR]`: every regime's boundary in the plane (Ω, KEY)
-//! as a curve, with the codimension-2 points on the curves (model §14). Parses and calls
+//! `gearsweep boundaries FILE --param KEY --from-value V --range LO:HI --omega A:B | --rpm A:B
+//! [--slices V1,V2,…] [--json] [--plot PNG] [--out DIR]`: every regime's boundary in the plane
+//! (Ω, KEY) as a curve (the window and the plot in pinion speed with `--rpm`), with the codimension-2 points on the curves (model §14). Parses and calls
 //! [`crate::continuation::boundaries::map`].
 
 use super::{print_json, OnePointArgs, UsageError};
@@ -28,8 +28,12 @@ pub struct BoundariesArgs {
     #[arg(long, value_name = "LO:HI")]
     range: String,
     /// The Ω range of the window, A:B.
+    #[arg(long, value_name = "A:B", required_unless_present = "rpm", conflicts_with = "rpm")]
+    omega: Option<String>,
+    /// The window in pinion speed instead, r/min (n1 = Ω ω_n/z1); the plot is then drawn over
+    /// the pinion speed, the engineer's operating map.
     #[arg(long, value_name = "A:B")]
-    omega: String,
+    rpm: Option<String>,
     /// Key values of the seed continuations, comma-separated (default: LO, HI, V and the
     /// midpoints between them).
     #[arg(long, value_name = "V1,V2,…")]
@@ -239,7 +243,6 @@ fn print_report(m: &Map, seconds: f64) {
 
 /// Run `gearsweep boundaries`.
 pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
-    let omega = pair("--omega", &args.omega)?;
     let value = pair("--range", &args.range)?;
     let slices = match &args.slices {
         Some(s) => list(s)?,
@@ -256,8 +259,22 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
         .into());
     }
     let cache = PathBuf::from("results").join(&file.name).join("cache");
-    let coeffs = crate::mesh::speed::coefficients_at_omega(file, Some(&cache), omega.0)
-        .context("model coefficients")?;
+    let coeffs = crate::mesh::Coefficients::from_sweep_in(file, Some(&cache))
+        .context("model coefficients")?
+        .0;
+    let rpm_per_omega = crate::mesh::speed::rpm_at(
+        1.0,
+        coeffs.omega_n_rad_per_s,
+        file.gear.teeth_pinion,
+    );
+    let omega = match (&args.omega, &args.rpm) {
+        (Some(w), _) => pair("--omega", w)?,
+        (None, Some(r)) => {
+            let (a, b) = pair("--rpm", r)?;
+            (a / rpm_per_omega, b / rpm_per_omega)
+        }
+        (None, None) => return Err(UsageError("give the window's --omega or --rpm".into()).into()),
+    };
     let req = Request {
         key: args.param.clone(),
         from_value: args.from_value,
@@ -303,8 +320,12 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
             }
             None => Vec::new(),
         };
+        let mut overlay = crate::plot::boundaries::Overlay::of(&m);
+        if args.rpm.is_some() {
+            overlay = overlay.in_pinion_speed(rpm_per_omega);
+        }
         crate::plot::boundaries::draw(
-            &crate::plot::boundaries::Overlay::of(&m),
+            &overlay,
             &under,
             &title,
             png,

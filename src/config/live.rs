@@ -998,7 +998,8 @@ mod tests {
                     half_backlash_um = 60.0\ntransmission_error_um = 3.0\n\
                     [dynamics.initial]\nq = 1.1\n[tehl.point]\nlevels = 4\n\
                     [basins]\nsamples = 10\n";
-        resolved_tree(&SweepFile::from_toml_str(text).unwrap())
+        // every key serialised, f_a and f_m beside the physical keys too
+        toml::Table::try_from(SweepFile::from_toml_str(text).unwrap()).unwrap()
     }
 
     fn is_table(tree: &toml::Table, key: &str) -> bool {

@@ -1,7 +1,8 @@
 //! The operating-map figure (`gearsweep boundaries --plot`, model §14): the boundary curves of
 //! a map in the plane (Ω, key), coloured by kind (P-1 solid, longer periods dashed), with the
 //! codimension-2 points marked, optionally over the classes of a brute-force `[grid]` sweep of
-//! the same plane (one cell per grid point and Ω). The legend sits in the lower left, where
+//! the same plane (one cell per grid point and Ω), over Ω or over the pinion speed in r/min
+//! ([`Overlay::in_pinion_speed`]). The legend sits in the lower left, where
 //! the low-f_m, low-Ω corner of a map is one regime.
 
 use super::{atomic_png, draw_err, PlotError, FONT, LABEL_SIZE, TICK_SIZE, TITLE_SIZE};
@@ -31,6 +32,12 @@ pub struct Overlay {
     pub curves: Vec<CurveLine>,
     /// The codimension-2 points: kind, Ω, key value.
     pub codim2: Vec<(Codim2Kind, f64, f64)>,
+    /// The horizontal axis' unit per unit of Ω (1, or r/min per Ω for the pinion speed).
+    pub x_per_omega: f64,
+    /// The horizontal axis' label.
+    pub x_desc: String,
+    /// The vertical axis' label.
+    pub y_desc: String,
 }
 
 impl Overlay {
@@ -58,6 +65,24 @@ impl Overlay {
                 .iter()
                 .map(|c| (c.kind, c.point.omega, c.point.value))
                 .collect(),
+            x_per_omega: 1.0,
+            x_desc: "Ω (mesh frequency / natural frequency)".into(),
+            y_desc: m.key.clone(),
+        }
+    }
+
+    /// The same map drawn over the pinion speed n1 = Ω · `rpm_per_omega` (r/min), the
+    /// engineer's operating map (model §14); the torque axis labelled in N m.
+    pub fn in_pinion_speed(self, rpm_per_omega: f64) -> Overlay {
+        let y_desc = match self.key.as_str() {
+            "operating.torque_nm" => "pinion torque T1, N m".to_string(),
+            _ => self.y_desc.clone(),
+        };
+        Overlay {
+            x_per_omega: rpm_per_omega,
+            x_desc: "pinion speed n1, r/min".into(),
+            y_desc,
+            ..self
         }
     }
 }
@@ -102,7 +127,9 @@ fn codim2_colour(kind: Codim2Kind) -> RGBColor {
 /// Draw the class cells (if any) under the overlay's curves and points into `path`.
 pub fn draw(overlay: &Overlay, under: &[Cell], title: &str, path: &Path) -> Result<(), PlotError> {
     let err = draw_err(path);
+    let sx = overlay.x_per_omega;
     let [x0, x1, y0, y1] = overlay.window;
+    let (x0, x1) = (x0 * sx, x1 * sx);
     atomic_png(path, (1400, 900), |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title, (FONT, TITLE_SIZE))
@@ -116,8 +143,8 @@ pub fn draw(overlay: &Overlay, under: &[Cell], title: &str, path: &Path) -> Resu
             .configure_mesh()
             .x_label_formatter(&tx)
             .y_label_formatter(&ty)
-            .x_desc("Ω (mesh frequency / natural frequency)")
-            .y_desc(overlay.key.as_str())
+            .x_desc(overlay.x_desc.as_str())
+            .y_desc(overlay.y_desc.as_str())
             .label_style((FONT, TICK_SIZE))
             .axis_desc_style((FONT, LABEL_SIZE))
             .light_line_style(RGBColor(238, 238, 238))
@@ -127,8 +154,8 @@ pub fn draw(overlay: &Overlay, under: &[Cell], title: &str, path: &Path) -> Resu
             .draw_series(under.iter().map(|c| {
                 Rectangle::new(
                     [
-                        (c.omega - c.half_omega, c.value - c.half_value),
-                        (c.omega + c.half_omega, c.value + c.half_value),
+                        ((c.omega - c.half_omega) * sx, c.value - c.half_value),
+                        ((c.omega + c.half_omega) * sx, c.value + c.half_value),
                     ],
                     c.fill.filled(),
                 )
@@ -169,10 +196,12 @@ fn draw_curves<DB: DrawingBackend>(
     for c in overlay.curves.iter().filter(|c| c.points.len() > 1) {
         let colour = kind_colour(c.kind);
         let style = colour.stroke_width(3);
+        let sx = overlay.x_per_omega;
+        let points = c.points.iter().map(|&(omega, v)| (omega * sx, v));
         let series = if c.period == 1 {
-            chart.draw_series(LineSeries::new(c.points.clone(), style))
+            chart.draw_series(LineSeries::new(points, style))
         } else {
-            chart.draw_series(DashedLineSeries::new(c.points.clone(), 9, 5, style))
+            chart.draw_series(DashedLineSeries::new(points, 9, 5, style))
         }
         .map_err(err)?;
         if !labelled.contains(&(c.kind, c.period)) {
@@ -237,7 +266,7 @@ fn draw_codim2<DB: DrawingBackend>(
         let m = codim2_colour(kind);
         let series = chart
             .draw_series(std::iter::once(
-                EmptyElement::at((omega, value))
+                EmptyElement::at((omega * overlay.x_per_omega, value))
                     + Circle::new((0, 0), 8, m.filled())
                     + Circle::new((0, 0), 8, BLACK.stroke_width(1)),
             ))
