@@ -181,12 +181,17 @@ fn to_json(m: &Map) -> MapJson {
     }
 }
 
+/// `x` to six decimals, without trailing zeros (0.5 stays 0.5; an Ω from `--rpm` 0.275441).
+fn six_digits(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
+
 fn print_report(m: &Map, seconds: f64) {
     println!(
         "{} curves in Omega {}..{} x {} {}..{} from {} seeds at {} = {:?}",
         m.curves.len(),
-        m.window.omega.0,
-        m.window.omega.1,
+        six_digits(m.window.omega.0),
+        six_digits(m.window.omega.1),
         m.key,
         m.window.value.0,
         m.window.value.1,
@@ -307,7 +312,10 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
         }
     }
     if let Some(png) = &args.plot {
-        let title = format!("{}: operating map in (Ω, {})", file.name, m.key);
+        let title = match args.rpm {
+            Some(_) => format!("{}: operating map in pinion speed and {}", file.name, m.key),
+            None => format!("{}: operating map in (Ω, {})", file.name, m.key),
+        };
         let under = match &args.over {
             Some(dir) => {
                 let h5 = if dir.is_file() {

@@ -3,7 +3,8 @@
 //! codimension-2 points marked, optionally over the classes of a brute-force `[grid]` sweep of
 //! the same plane (one cell per grid point and Ω), over Ω or over the pinion speed in r/min
 //! ([`Overlay::in_pinion_speed`]). The legend sits in the lower left, where
-//! the low-f_m, low-Ω corner of a map is one regime.
+//! the low-f_m, low-Ω corner of a map is one regime (upper right over speed and torque, where
+//! high torque and speed are).
 
 use super::{atomic_png, draw_err, PlotError, FONT, LABEL_SIZE, TICK_SIZE, TITLE_SIZE};
 use crate::continuation::boundaries::{Codim2Kind, CurveKind, Map};
@@ -38,6 +39,9 @@ pub struct Overlay {
     pub x_desc: String,
     /// The vertical axis' label.
     pub y_desc: String,
+    /// The legend in the upper right instead of the lower left (where an operating map over
+    /// speed and torque has its low-torque resonances).
+    pub legend_upper_right: bool,
 }
 
 impl Overlay {
@@ -68,6 +72,7 @@ impl Overlay {
             x_per_omega: 1.0,
             x_desc: "Ω (mesh frequency / natural frequency)".into(),
             y_desc: m.key.clone(),
+            legend_upper_right: false,
         }
     }
 
@@ -82,6 +87,7 @@ impl Overlay {
             x_per_omega: rpm_per_omega,
             x_desc: "pinion speed n1, r/min".into(),
             y_desc,
+            legend_upper_right: true,
             ..self
         }
     }
@@ -161,7 +167,12 @@ pub fn draw(overlay: &Overlay, under: &[Cell], title: &str, path: &Path) -> Resu
                 )
             }))
             .map_err(&err)?;
-        draw_class_legend(&mut chart, under, (x0, y0), &err)?;
+        let corner = if overlay.legend_upper_right {
+            (x1, y1)
+        } else {
+            (x0, y0)
+        };
+        draw_class_legend(&mut chart, under, corner, &err)?;
         draw_curves(&mut chart, overlay, &err)?;
         draw_codim2(&mut chart, overlay, &err)?;
         chart
@@ -169,7 +180,11 @@ pub fn draw(overlay: &Overlay, under: &[Cell], title: &str, path: &Path) -> Resu
             .label_font((FONT, TICK_SIZE))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::LowerLeft)
+            .position(if overlay.legend_upper_right {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::LowerLeft
+            })
             .draw()
             .map_err(&err)?;
         Ok(())
