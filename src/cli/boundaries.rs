@@ -28,7 +28,12 @@ pub struct BoundariesArgs {
     #[arg(long, value_name = "LO:HI")]
     range: String,
     /// The Ω range of the window, A:B.
-    #[arg(long, value_name = "A:B", required_unless_present = "rpm", conflicts_with = "rpm")]
+    #[arg(
+        long,
+        value_name = "A:B",
+        required_unless_present = "rpm",
+        conflicts_with = "rpm"
+    )]
     omega: Option<String>,
     /// The window in pinion speed instead, r/min (n1 = Ω ω_n/z1); the plot is then drawn over
     /// the pinion speed, the engineer's operating map.
@@ -38,6 +43,10 @@ pub struct BoundariesArgs {
     /// midpoints between them).
     #[arg(long, value_name = "V1,V2,…")]
     slices: Option<String>,
+    /// Torques of the chain's table over the window's torque range (with `--param
+    /// operating.torque_nm` and a chain's oil film; Chebyshev–Lobatto nodes, 2–17).
+    #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(2..=17))]
+    torque_nodes: u32,
     /// Largest period of the branches switched onto at period doublings.
     #[arg(long, value_name = "N", default_value_t = 2)]
     max_period: u32,
@@ -246,6 +255,40 @@ fn print_report(m: &Map, seconds: f64) {
     );
 }
 
+/// The coefficients the map reads: the grid point's own, or — when they follow Ω
+/// (`chain.speed = "follow-omega"`) or the torque (`--param operating.torque_nm` with a chain's
+/// oil film) — the chain tabulated over the window's speeds and/or torques (model §14, §18).
+fn family_coefficients(
+    args: &BoundariesArgs,
+    file: &crate::config::SweepFile,
+    cache: &std::path::Path,
+    omega: (f64, f64),
+    value: (f64, f64),
+) -> anyhow::Result<crate::mesh::FamilyCoefficients> {
+    use crate::config::{CoefficientSource, Variant};
+    use crate::mesh::{FamilyCoefficients, OperatingTable};
+    let film = file.dynamics.coefficients == CoefficientSource::Chain
+        && file.chain.variant != Variant::NoFlash;
+    let spans = crate::continuation::boundaries::table_window(&Window { omega, value });
+    let speed = crate::sweep::worker::follows_omega(file).then_some(spans.omega);
+    let torque = (film && args.param == "operating.torque_nm").then_some(spans.value);
+    if speed.is_none() && torque.is_none() {
+        let c = crate::mesh::Coefficients::from_sweep_in(file, Some(cache))
+            .context("model coefficients")?
+            .0;
+        return Ok(FamilyCoefficients::Fixed(c));
+    }
+    let nodes = (speed, file.chain.speed_nodes);
+    let table = OperatingTable::new(
+        file,
+        Some(cache),
+        nodes,
+        (torque, args.torque_nodes as usize),
+    )
+    .context("the chain's table over the window")?;
+    FamilyCoefficients::table(table, omega.0).context("the chain's table")
+}
+
 /// Run `gearsweep boundaries`.
 pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
     let value = pair("--range", &args.range)?;
@@ -256,22 +299,10 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
     // the keys a boundary reads are those of a branch of periodic orbits (`continue`)
     let loaded = args.sweep.load(crate::config::live::Reader::Continue)?;
     let file = &loaded.file;
-    if crate::sweep::worker::follows_omega(file) {
-        return Err(UsageError(
-            "boundaries need fixed coefficients; chain.speed = \"follow-omega\" is not supported"
-                .into(),
-        )
-        .into());
-    }
     let cache = PathBuf::from("results").join(&file.name).join("cache");
-    let coeffs = crate::mesh::Coefficients::from_sweep_in(file, Some(&cache))
-        .context("model coefficients")?
-        .0;
-    let rpm_per_omega = crate::mesh::speed::rpm_at(
-        1.0,
-        coeffs.omega_n_rad_per_s,
-        file.gear.teeth_pinion,
-    );
+    let coeffs = crate::mesh::Coefficients::tooth_only(file).context("model coefficients")?;
+    let rpm_per_omega =
+        crate::mesh::speed::rpm_at(1.0, coeffs.omega_n_rad_per_s, file.gear.teeth_pinion);
     let omega = match (&args.omega, &args.rpm) {
         (Some(w), _) => pair("--omega", w)?,
         (None, Some(r)) => {
@@ -280,6 +311,7 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
         }
         (None, None) => return Err(UsageError("give the window's --omega or --rpm".into()).into()),
     };
+    let family = family_coefficients(args, file, &cache, omega, value)?;
     let req = Request {
         key: args.param.clone(),
         from_value: args.from_value,
@@ -289,7 +321,7 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
         settings: CurveSettings::default(),
     };
     let start = std::time::Instant::now();
-    let m = map(&coeffs, &file.dynamics, &req).map_err(|e| -> anyhow::Error {
+    let m = map(family, &file.dynamics, &req).map_err(|e| -> anyhow::Error {
         match e {
             BoundaryError::Parameter(_)
             | BoundaryError::Window { .. }
@@ -332,12 +364,7 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
         if args.rpm.is_some() {
             overlay = overlay.in_pinion_speed(rpm_per_omega);
         }
-        crate::plot::boundaries::draw(
-            &overlay,
-            &under,
-            &title,
-            png,
-        )?;
+        crate::plot::boundaries::draw(&overlay, &under, &title, png)?;
         if !args.json {
             eprintln!("wrote {}", png.display());
         }

@@ -17,7 +17,7 @@ use crate::dynamics::modes::{coupled_block, coupled_dim, from_coupled, to_couple
 use crate::dynamics::orbit::gear_monodromy;
 use crate::dynamics::poincare::{sample_tau, section_tau, MeshStats};
 use crate::dynamics::{Model, OrbitSettings};
-use crate::mesh::Coefficients;
+use crate::mesh::{Coefficients, CoefficientsError, FamilyCoefficients};
 use std::borrow::Cow;
 
 /// The keys a branch can be continued in: the `[dynamics]` keys the model reads directly, the
@@ -66,9 +66,10 @@ impl Parameter {
 
 /// Whether continuing in `key` moves the model of `coefficients` and `cfg`: `Err` with the
 /// reason and the remedy when it would not (f_a beside a physical half backlash, a physical
-/// key the file does not give, the torque without one or with a chain's oil film).
+/// key the file does not give, the torque without one, or with a chain's oil film and no
+/// table over torque).
 pub fn check_key(
-    coefficients: &Coefficients,
+    coefficients: &FamilyCoefficients,
     cfg: &DynamicsConfig,
     key: &str,
 ) -> Result<(), String> {
@@ -94,10 +95,12 @@ pub fn check_key(
             "the dimensionless model reads the torque only through f_a = F_pm/(k_m b) or \
              f_m = e1/b: give dynamics.half_backlash_um or dynamics.transmission_error_um"
         }
-        "operating.torque_nm" if film_source(coefficients) => {
-            "the chain's k̄, ḡ with an oil film follow the torque, and a table of them over \
-             torque is not built: use tooth-only or explicit coefficients, or a [grid] over \
-             operating.torque_nm"
+        "operating.torque_nm"
+            if film_source(coefficients.base()) && !coefficients.tabulates_torque() =>
+        {
+            "the chain's k̄, ḡ with an oil film follow the torque: they need the chain's table \
+             over torque, which `gearsweep boundaries` builds over its window (a [grid] over \
+             operating.torque_nm solves the chain at each value)"
         }
         _ => return Parameter::key(key, 0.0).map(|_| ()),
     };
@@ -110,7 +113,11 @@ fn film_source(c: &Coefficients) -> bool {
 }
 
 /// Read a parameter key's value from the model's inputs.
-pub fn key_value(coefficients: &Coefficients, cfg: &DynamicsConfig, key: &str) -> Option<f64> {
+pub fn key_value(
+    coefficients: &FamilyCoefficients,
+    cfg: &DynamicsConfig,
+    key: &str,
+) -> Option<f64> {
     Some(match key {
         "dynamics.f_a" => cfg.f_a,
         "dynamics.f_m" => cfg.f_m,
@@ -119,43 +126,86 @@ pub fn key_value(coefficients: &Coefficients, cfg: &DynamicsConfig, key: &str) -
         "dynamics.support_damping" => cfg.support_damping,
         "dynamics.half_backlash_um" => cfg.half_backlash_um?,
         "dynamics.transmission_error_um" => cfg.transmission_error_um?,
-        "operating.torque_nm" => coefficients.torque_nm,
+        "operating.torque_nm" => coefficients.base().torque_nm,
         _ => return None,
     })
 }
 
-/// The model's inputs with a parameter key at `v` (a key not in [`PARAMETER_KEYS`] changes
-/// nothing): the torque and the half backlash move the coefficients' scales
-/// ([`Coefficients::at_torque`]), the rest the `[dynamics]` table; f_a and f_m are then
-/// written as the physical keys give them ([`Coefficients::static_load`]), so the table reads
-/// what the model does.
-pub fn set_key(coefficients: &mut Coefficients, cfg: &mut DynamicsConfig, key: &str, v: f64) {
-    match key {
-        "dynamics.f_a" => cfg.f_a = v,
-        "dynamics.f_m" => cfg.f_m = v,
-        "dynamics.zeta_m" => cfg.zeta_m = v,
-        "dynamics.support_stiffness" => cfg.support_stiffness = v,
-        "dynamics.support_damping" => cfg.support_damping = v,
-        "dynamics.half_backlash_um" => {
-            cfg.half_backlash_um = Some(v);
-            coefficients.backlash_half_m = v * 1e-6;
+/// What a family's model is built from: the coefficients over Ω and the torque, the
+/// `[dynamics]` table and the torque the family is at.
+#[derive(Debug, Clone)]
+pub struct Source {
+    /// The coefficients, fixed or a table over speed and/or torque.
+    pub coefficients: FamilyCoefficients,
+    /// The `[dynamics]` table.
+    pub cfg: DynamicsConfig,
+    /// The pinion torque, N m.
+    pub torque: f64,
+}
+
+impl Source {
+    /// The source of a grid point at its own torque.
+    pub fn new(coefficients: impl Into<FamilyCoefficients>, cfg: &DynamicsConfig) -> Source {
+        let coefficients = coefficients.into();
+        Source {
+            torque: coefficients.base().torque_nm,
+            coefficients,
+            cfg: cfg.clone(),
         }
-        "dynamics.transmission_error_um" => cfg.transmission_error_um = Some(v),
-        "operating.torque_nm" => {
-            let physical = cfg.half_backlash_um.is_some();
-            *coefficients = coefficients.at_torque(v, physical, cfg.f_a);
-        }
-        _ => return,
     }
-    (cfg.f_a, cfg.f_m) = coefficients.static_load(cfg);
+
+    /// The same with a parameter key at `v` (a key not in [`PARAMETER_KEYS`] changes
+    /// nothing): the torque moves the coefficients ([`FamilyCoefficients::at`]), the rest the
+    /// `[dynamics]` table; f_a and f_m are then written as the physical keys give them.
+    pub fn with_key(&self, key: &str, v: f64) -> Source {
+        let mut s = self.clone();
+        let cfg = &mut s.cfg;
+        match key {
+            "dynamics.f_a" => cfg.f_a = v,
+            "dynamics.f_m" => cfg.f_m = v,
+            "dynamics.zeta_m" => cfg.zeta_m = v,
+            "dynamics.support_stiffness" => cfg.support_stiffness = v,
+            "dynamics.support_damping" => cfg.support_damping = v,
+            "dynamics.half_backlash_um" => cfg.half_backlash_um = Some(v),
+            "dynamics.transmission_error_um" => cfg.transmission_error_um = Some(v),
+            "operating.torque_nm" => s.torque = v,
+            _ => {}
+        }
+        s
+    }
+
+    /// The coefficients at Ω, with a physical half backlash as the table's (ḡ, scaled by
+    /// 1/b, rescaled when it moved), and the table with f_a and f_m as they give them.
+    pub fn inputs(&self, omega: f64) -> Result<(Coefficients, DynamicsConfig), CoefficientsError> {
+        let mut c = self
+            .coefficients
+            .at(omega, self.torque, &self.cfg)?
+            .into_owned();
+        if let Some(b_um) = self.cfg.half_backlash_um {
+            let b = b_um * 1e-6;
+            if b != c.backlash_half_m {
+                c.gbar = c.gbar.scaled(c.backlash_half_m / b);
+                c.backlash_half_m = b;
+            }
+        }
+        let mut cfg = self.cfg.clone();
+        (cfg.f_a, cfg.f_m) = c.static_load(&cfg);
+        Ok((c, cfg))
+    }
+
+    /// The model at Ω.
+    pub fn model(&self, omega: f64) -> Result<Model, CoefficientsError> {
+        let (c, cfg) = self.inputs(omega)?;
+        Ok(Model::new(&c, &cfg))
+    }
 }
 
 /// The gear model as a family of Poincaré maps.
 #[derive(Debug, Clone)]
 pub struct GearFamily {
     model: Model,
-    /// Coefficients and `[dynamics]` table, to rebuild the model in key continuation.
-    source: Option<(Coefficients, DynamicsConfig)>,
+    /// What the model is built from, to rebuild it where the parameter moves it.
+    source: Option<Source>,
     parameter: Parameter,
     name: String,
     method: Method,
@@ -167,14 +217,32 @@ pub struct GearFamily {
 impl GearFamily {
     /// The family of the grid point with `coefficients` and `[dynamics]` table `cfg`.
     pub fn new(coefficients: &Coefficients, cfg: &DynamicsConfig, parameter: Parameter) -> Self {
-        let settings = OrbitSettings::from_config(cfg);
-        let mut f = GearFamily::in_omega(&Model::new(coefficients, cfg), &settings);
+        let model = Model::new(coefficients, cfg);
+        GearFamily::built(model, Source::new(coefficients, cfg), parameter)
+    }
+
+    /// The family of `source` (coefficients that may follow Ω or the torque), its model at the
+    /// parameter's fixed Ω, or at the base coefficients when it follows Ω.
+    pub fn from_source(source: Source, parameter: Parameter) -> Result<Self, CoefficientsError> {
+        let model = match &parameter {
+            Parameter::Omega if source.coefficients.follows_omega() => {
+                Model::new(source.coefficients.base(), &source.cfg)
+            }
+            Parameter::Omega => source.model(f64::NAN)?,
+            Parameter::Key { omega, .. } => source.model(*omega)?,
+        };
+        Ok(GearFamily::built(model, source, parameter))
+    }
+
+    fn built(model: Model, source: Source, parameter: Parameter) -> Self {
+        let settings = OrbitSettings::from_config(&source.cfg);
+        let mut f = GearFamily::in_omega(&model, &settings);
         f.name = match &parameter {
             Parameter::Omega => "omega".to_string(),
             Parameter::Key { key, .. } => key.clone(),
         };
         f.parameter = parameter;
-        f.source = Some((coefficients.clone(), cfg.clone()));
+        f.source = Some(source);
         f
     }
 
@@ -192,18 +260,23 @@ impl GearFamily {
         }
     }
 
-    /// The model at parameter value λ (the fixed one in Ω continuation).
+    /// The model at parameter value λ (the fixed one in Ω continuation, unless the
+    /// coefficients follow Ω).
     pub fn model_at(&self, lambda: f64) -> Result<Cow<'_, Model>, FlowError> {
+        let coefficients = |e: CoefficientsError| self.bad(lambda, e.to_string());
         match (&self.parameter, &self.source) {
-            (Parameter::Key { key, .. }, Some((base_coefficients, base))) => {
-                let (mut coefficients, mut cfg) = (base_coefficients.clone(), base.clone());
-                set_key(&mut coefficients, &mut cfg, key, lambda);
+            (Parameter::Key { key, omega }, Some(src)) => {
                 if !(lambda.is_finite() && lambda > 0.0) && key == "operating.torque_nm" {
                     return Err(self.bad(lambda, "the torque must be positive".into()));
                 }
+                let at = src.with_key(key, lambda);
+                let (c, cfg) = at.inputs(*omega).map_err(coefficients)?;
                 cfg.validate()
                     .map_err(|inv| self.bad(lambda, inv.message))?;
-                Ok(Cow::Owned(Model::new(&coefficients, &cfg)))
+                Ok(Cow::Owned(Model::new(&c, &cfg)))
+            }
+            (Parameter::Omega, Some(src)) if src.coefficients.follows_omega() => {
+                Ok(Cow::Owned(src.model(lambda).map_err(coefficients)?))
             }
             _ => Ok(Cow::Borrowed(&self.model)),
         }

@@ -3,13 +3,13 @@
 //! period-doubling cascade — and the Feigenbaum ratios (model §11).
 
 use super::branch::{follow, start, Branch, Settings};
-use super::gear::{check_key, key_value, GearFamily, Parameter};
+use super::gear::{check_key, key_value, GearFamily, Parameter, Source};
 use super::newton::NewtonError;
 use super::switch::{feigenbaum_ratios, follow_cascade};
 use crate::config::DynamicsConfig;
 use crate::dynamics::modes::to_coupled;
-use crate::dynamics::{initial_state, Model, Orbit, OrbitClass, OrbitSettings};
-use crate::mesh::Coefficients;
+use crate::dynamics::{initial_state, Orbit, OrbitClass, OrbitSettings};
+use crate::mesh::FamilyCoefficients;
 
 /// What to continue.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,6 +61,9 @@ pub enum RunError {
     /// The parameter key is not one continuation runs in.
     #[error("{0}")]
     Parameter(String),
+    /// The coefficients at the start (a table that does not reach it), as the table said.
+    #[error("model coefficients: {0}")]
+    Coefficients(String),
     /// Newton–shooting failed at the start.
     #[error("the first point did not converge: {0}")]
     Start(NewtonError),
@@ -68,11 +71,15 @@ pub enum RunError {
 
 /// Run a continuation of the grid point with `coefficients` and `[dynamics]` table `cfg`.
 pub fn run(
-    coefficients: &Coefficients,
+    coefficients: impl Into<FamilyCoefficients>,
     cfg: &DynamicsConfig,
     req: &Request,
 ) -> Result<Outcome, RunError> {
-    let model = Model::new(coefficients, cfg);
+    let coefficients = coefficients.into();
+    let source = Source::new(coefficients.clone(), cfg);
+    let model = source
+        .model(req.omega)
+        .map_err(|e| RunError::Coefficients(e.to_string()))?;
     let settings = OrbitSettings::from_config(cfg);
     let attractor = super::verify::orbit_at(&model, &settings, req.omega, &initial_state(cfg));
     let period = match (req.period, attractor.class) {
@@ -89,13 +96,14 @@ pub fn run(
         None => (Parameter::Omega, req.omega),
         Some(key) => {
             let p = Parameter::key(key, req.omega).map_err(RunError::Parameter)?;
-            check_key(coefficients, cfg, key).map_err(RunError::Parameter)?;
-            let v = key_value(coefficients, cfg, key)
+            check_key(&coefficients, cfg, key).map_err(RunError::Parameter)?;
+            let v = key_value(&coefficients, cfg, key)
                 .ok_or_else(|| RunError::Parameter(key.clone()))?;
             (p, v)
         }
     };
-    let family = GearFamily::new(coefficients, cfg, parameter);
+    let family = GearFamily::from_source(source, parameter)
+        .map_err(|e| RunError::Coefficients(e.to_string()))?;
     let x0 =
         to_coupled(&model, &attractor.final_state)[..super::family::Family::dim(&family)].to_vec();
     let direction = req.settings.to.map_or(1.0, |to| (to - lambda0).signum());

@@ -45,6 +45,16 @@ pub enum CoefficientsError {
         /// f_m = e1/b.
         f_m: f64,
     },
+    /// A torque outside the torques a table spans (it is never extrapolated).
+    #[error("torque {torque} N m is outside the chain's table over {lo:.1}–{hi:.1} N m")]
+    OutsideTorqueTable {
+        /// The torque asked for, N m.
+        torque: f64,
+        /// Lowest tabulated torque.
+        lo: f64,
+        /// Highest tabulated torque.
+        hi: f64,
+    },
     /// Ω outside the speeds the follow-omega table spans (it is never extrapolated).
     #[error(
         "Ω = {omega} is {rpm:.1} r/min, outside the follow-omega table's {lo:.1}–{hi:.1} r/min \

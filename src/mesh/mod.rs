@@ -12,8 +12,10 @@ pub mod flash;
 pub mod friction;
 pub mod speed;
 pub mod table;
+pub mod torque;
 
 pub use cache::CacheOutcome;
 pub use chain::{ChainError, ChainResult};
 pub use coefficients::{resolve_static_load, Coefficients, CoefficientsError};
 pub use speed::SpeedCoefficients;
+pub use torque::{FamilyCoefficients, OperatingTable};

@@ -7,10 +7,11 @@
 
 use gearsweep::config::{load, SweepFile};
 use gearsweep::continuation::boundaries::{
-    crossings, map, seeds, Codim2Kind, Curve, CurveKind, CurveSettings, Map, Plane, Request, Window,
+    crossings, map, seeds, table_window, Codim2Kind, Curve, CurveKind, CurveSettings, Map, Plane,
+    Request, Window,
 };
 use gearsweep::continuation::Kind;
-use gearsweep::mesh::Coefficients;
+use gearsweep::mesh::{Coefficients, FamilyCoefficients, OperatingTable};
 use std::path::Path;
 
 /// The seed pair with its tooth-only k̄ harmonics given explicitly and ḡ = 0.
@@ -279,6 +280,56 @@ fn fold_curves_in_torque_are_the_f_m_curves_rescaled() {
         }
     }
     assert!(checked >= 4, "only {checked} fold points compared");
+}
+
+/// The chain's table over torque (model §14): the map in (Ω, T) of an isothermal chain pair
+/// at a physical half backlash, its k̄ and ḡ from a 3-node table over the torque, crosses
+/// T = 4500 N m (the table's middle node) where the branch of the chain solved directly at
+/// 4500 N m locates its folds and contact-loss grazing, to 1e-6 in Ω.
+#[test]
+fn torque_curves_of_a_film_pair_cross_where_the_chain_solved_there_has_its_events() {
+    let mut sweep = SweepFile::from_toml_str(
+        "name = \"iso-torque\"\n[dynamics]\ncoefficients = \"chain\"\nhalf_backlash_um = 100.0\n\
+         transmission_error_um = 5.0\n[chain]\nvariant = \"isothermal\"\n\
+         [operating]\ntorque_nm = 4500.0\n",
+    )
+    .unwrap();
+    gearsweep::mesh::resolve_static_load(&mut sweep).unwrap();
+    let (t0, omega) = (4500.0, (0.55, 0.70));
+    let req = request("operating.torque_nm", t0, omega, (3000.0, 6000.0), &[t0]);
+    let spans = table_window(&req.window);
+    let table = OperatingTable::new(&sweep, None, (None, 5), (Some(spans.value), 3)).unwrap();
+    let fc = FamilyCoefficients::table(table, omega.0).unwrap();
+    let m = map(fc.clone(), &sweep.dynamics, &req).unwrap();
+    let scale = (req.window.value.1 - req.window.value.0) / (omega.1 - omega.0);
+    let plane = Plane::new(fc, &sweep.dynamics, &req.key, scale).unwrap();
+    // the chain solved at 4500 N m itself: a slice of a plane in another key at its own value
+    let direct = Coefficients::from_sweep(&sweep).unwrap();
+    let zeta = sweep.dynamics.zeta_m;
+    let at = Plane::new(&direct, &sweep.dynamics, "dynamics.zeta_m", 1.0).unwrap();
+    let w = Window {
+        omega,
+        value: (0.5 * zeta, 2.0 * zeta),
+    };
+    let found = seeds::seeds(&seeds::slice(&at, zeta, &w, 1), &w);
+    let mut checked = 0;
+    for kind in [CurveKind::Fold, CurveKind::GrazingContact] {
+        let got = omegas_at(&plane, &m.curves, kind, t0);
+        for o in found.iter().filter(|s| s.kind == kind && s.period == 1) {
+            let d = got
+                .iter()
+                .map(|g| (g - o.omega).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                d < 1e-6,
+                "{}: the direct chain's at Omega {}, the curves cross at {got:?}",
+                kind.name(),
+                o.omega
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2, "only {checked} events compared");
 }
 
 /// The P-1 kinds the brute force sees on its stable branches.

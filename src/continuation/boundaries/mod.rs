@@ -24,12 +24,12 @@ pub mod system;
 pub use codim2::Codim2Kind;
 pub use curve::{Codim2, Curve, CurveEnd, CurvePoint, CurveSettings};
 pub use plane::{Plane, Window};
-pub use seeds::{Seed, Slice};
+pub use seeds::{table_window, Seed, Slice};
 pub use side::StableSide;
 pub use system::CurveKind;
 
 use crate::config::DynamicsConfig;
-use crate::mesh::Coefficients;
+use crate::mesh::FamilyCoefficients;
 
 /// What to map.
 #[derive(Debug, Clone, PartialEq)]
@@ -281,9 +281,10 @@ fn unique_codim2(curves: &[Curve]) -> Vec<Codim2Point> {
     out
 }
 
-/// The operating map of the grid point with `coefficients` and `[dynamics]` table `cfg`.
+/// The operating map of the grid point with `coefficients` (fixed, or the chain's table over
+/// speed and/or torque) and `[dynamics]` table `cfg`.
 pub fn map(
-    coefficients: &Coefficients,
+    coefficients: impl Into<FamilyCoefficients>,
     cfg: &DynamicsConfig,
     req: &Request,
 ) -> Result<Map, BoundaryError> {

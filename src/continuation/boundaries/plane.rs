@@ -10,8 +10,8 @@
 
 use crate::config::DynamicsConfig;
 use crate::continuation::family::{Family, Flow, FlowError, Measures};
-use crate::continuation::gear::{check_key, set_key, GearFamily, Parameter, PARAMETER_KEYS};
-use crate::mesh::Coefficients;
+use crate::continuation::gear::{check_key, GearFamily, Parameter, Source, PARAMETER_KEYS};
+use crate::mesh::{Coefficients, FamilyCoefficients};
 
 /// The rectangle of the plane a map covers.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,17 +44,17 @@ impl Window {
 /// The gear model over (Ω, μ).
 #[derive(Debug, Clone)]
 pub struct Plane {
-    coefficients: Coefficients,
-    base: DynamicsConfig,
+    source: Source,
     key: String,
     scale: f64,
 }
 
 impl Plane {
     /// The plane of `key` (one of [`PARAMETER_KEYS`], else `Err` with the list) over Ω, for the
-    /// grid point with `coefficients` and `[dynamics]` table `cfg`, with μ = `scale` · u.
+    /// grid point with `coefficients` (fixed, or the chain's table over speed and/or torque)
+    /// and `[dynamics]` table `cfg`, with μ = `scale` · u.
     pub fn new(
-        coefficients: &Coefficients,
+        coefficients: impl Into<FamilyCoefficients>,
         cfg: &DynamicsConfig,
         key: &str,
         scale: f64,
@@ -65,18 +65,18 @@ impl Plane {
                 PARAMETER_KEYS.join(", ")
             ));
         }
-        check_key(coefficients, cfg, key)?;
+        let coefficients = coefficients.into();
+        check_key(&coefficients, cfg, key)?;
         Ok(Plane {
-            coefficients: coefficients.clone(),
-            base: cfg.clone(),
+            source: Source::new(coefficients, cfg),
             key: key.to_string(),
             scale,
         })
     }
 
-    /// The grid point's coefficients.
+    /// The grid point's coefficients at its own operating point.
     pub fn coefficients(&self) -> &Coefficients {
-        &self.coefficients
+        self.source.coefficients.base()
     }
 
     /// The dotted key μ stands for.
@@ -89,31 +89,39 @@ impl Plane {
         self.scale
     }
 
-    /// The coefficients and `[dynamics]` table with the key at μ.
-    pub fn inputs(&self, mu: f64) -> (Coefficients, DynamicsConfig) {
-        let (mut coefficients, mut cfg) = (self.coefficients.clone(), self.base.clone());
-        set_key(&mut coefficients, &mut cfg, &self.key, mu);
-        (coefficients, cfg)
+    /// The coefficients and `[dynamics]` table at (Ω, μ).
+    pub fn inputs(&self, omega: f64, mu: f64) -> Result<(Coefficients, DynamicsConfig), FlowError> {
+        self.source
+            .with_key(&self.key, mu)
+            .inputs(omega)
+            .map_err(|e| self.bad(mu, e.to_string()))
     }
 
-    /// The one-parameter family in Ω at μ (refused when the table does not validate).
-    pub fn at(&self, mu: f64) -> Result<GearFamily, FlowError> {
-        let (coefficients, cfg) = self.inputs(mu);
-        let bad = |message: String| FlowError::Parameter {
+    fn bad(&self, mu: f64, message: String) -> FlowError {
+        FlowError::Parameter {
             name: self.key.clone(),
             lambda: mu,
             message,
-        };
-        if !(mu.is_finite() && mu > 0.0) && self.key == "operating.torque_nm" {
-            return Err(bad("the torque must be positive".into()));
         }
-        cfg.validate().map_err(|inv| bad(inv.message))?;
-        Ok(GearFamily::new(&coefficients, &cfg, Parameter::Omega))
+    }
+
+    /// The one-parameter family in Ω at μ (refused when the table does not validate or the
+    /// coefficients' table does not reach μ).
+    pub fn at(&self, mu: f64) -> Result<GearFamily, FlowError> {
+        if !(mu.is_finite() && mu > 0.0) && self.key == "operating.torque_nm" {
+            return Err(self.bad(mu, "the torque must be positive".into()));
+        }
+        let source = self.source.with_key(&self.key, mu);
+        source
+            .cfg
+            .validate()
+            .map_err(|inv| self.bad(mu, inv.message))?;
+        GearFamily::from_source(source, Parameter::Omega).map_err(|e| self.bad(mu, e.to_string()))
     }
 
     /// The shooting dimension (4 for the 5-DOF model, 2 for the 1-DOF).
     pub fn dim(&self) -> usize {
-        GearFamily::new(&self.coefficients, &self.base, Parameter::Omega).dim()
+        GearFamily::new(self.coefficients(), &self.source.cfg, Parameter::Omega).dim()
     }
 
     /// P^N(x) at (Ω, μ), with the monodromy when `jacobian`.
@@ -141,6 +149,6 @@ impl Plane {
 
     /// The model's full state of a shooting state.
     pub fn full_state(&self, x: &[f64]) -> [f64; 10] {
-        GearFamily::new(&self.coefficients, &self.base, Parameter::Omega).full_state(x)
+        GearFamily::new(self.coefficients(), &self.source.cfg, Parameter::Omega).full_state(x)
     }
 }

@@ -44,6 +44,20 @@ pub struct Slice {
 /// Margin in Ω beyond the window before a seed branch stops.
 const EDGE: f64 = 0.02;
 
+/// The rectangle a table of coefficients must span for a map of `window`: the seed branches
+/// run `EDGE` past its Ω edges and curves step past its edges before they end there, so 5 %
+/// more on each side (and `EDGE` in Ω).
+pub fn table_window(window: &Window) -> Window {
+    let (a, b) = window.omega;
+    let (lo, hi) = window.value;
+    let dw = 0.05 * (b - a) + EDGE;
+    let dv = 0.05 * (hi - lo);
+    Window {
+        omega: ((a - dw).max(0.5 * a), b + dw),
+        value: ((lo - dv).max(0.5 * lo), hi + dv),
+    }
+}
+
 /// The branch settings of a slice over the window's Ω range.
 fn branch_settings(window: &Window, to: f64) -> Settings {
     Settings {
@@ -62,7 +76,7 @@ fn branch_from(
     window: &Window,
     (from, to): (f64, f64),
 ) -> Result<Branch, String> {
-    let (coefficients, cfg) = plane.inputs(value);
+    let (coefficients, cfg) = plane.inputs(from, value).map_err(|e| e.to_string())?;
     let family = plane.at(value).map_err(|e| e.to_string())?;
     let model = Model::new(&coefficients, &cfg);
     let settings = OrbitSettings::from_config(&cfg);
