@@ -192,22 +192,22 @@ fn low_loop_matches_the_brute_force_reference() {
     assert!(n >= 4, "only {n} reference events checked");
 }
 
-/// The similarity of model §14 (ḡ = 0, no back contact: only f_m/f_a matters): the fold
-/// curves in (Ω, f_a) at f_m 0.05 are those in (Ω, f_m) at f_a 0.1 with f_m = 0.1 · 0.05/f_a.
-/// Every point of the f_a map's fold curves is matched by a crossing of the f_m map's fold
-/// curves at the rescaled value, to 1e-6 in Ω (both located to 1e-7 or better).
-#[test]
-fn fold_curves_depend_on_f_m_over_f_a_only() {
-    let sweep = seed_pair();
+/// The f_m map of the seed pair over Ω 0.60–0.66 and f_m 0.04–0.056 (f_a 0.1), and how many
+/// fold points of `other` (every `step`-th) lie on its fold curves at the f_m that `to_f_m`
+/// gives their key value (inside `inside`), each to 1e-6 in Ω.
+fn folds_on_the_f_m_map(
+    other: &Map,
+    step: usize,
+    to_f_m: impl Fn(f64) -> f64,
+    inside: std::ops::RangeInclusive<f64>,
+) -> usize {
     let fm = request("dynamics.f_m", 0.05, (0.60, 0.66), (0.04, 0.056), &[0.05]);
-    let (m_fm, plane_fm) = run(&sweep, &fm);
-    let fa = request("dynamics.f_a", 0.1, (0.60, 0.66), (0.0893, 0.125), &[0.1]);
-    let (m_fa, _) = run(&sweep, &fa);
+    let (m_fm, plane_fm) = run(&seed_pair(), &fm);
     let mut checked = 0;
-    for c in m_fa.curves.iter().filter(|c| c.kind == CurveKind::Fold) {
-        for p in c.points.iter().step_by(5) {
-            let v = 0.1 * 0.05 / p.value;
-            if !(0.04..=0.056).contains(&v) {
+    for c in other.curves.iter().filter(|c| c.kind == CurveKind::Fold) {
+        for p in c.points.iter().step_by(step) {
+            let v = to_f_m(p.value);
+            if !inside.contains(&v) {
                 continue;
             }
             let got = omegas_at(&plane_fm, &m_fm.curves, CurveKind::Fold, v);
@@ -217,13 +217,26 @@ fn fold_curves_depend_on_f_m_over_f_a_only() {
                 .fold(f64::INFINITY, f64::min);
             assert!(
                 d < 1e-6,
-                "f_a = {}: fold at Omega {}; the f_m map at {v} has folds at {got:?}",
+                "{} = {}: fold at Omega {}; the f_m map at {v} has folds at {got:?}",
+                other.key,
                 p.value,
                 p.omega
             );
             checked += 1;
         }
     }
+    checked
+}
+
+/// The similarity of model §14 (ḡ = 0, no back contact: only f_m/f_a matters): the fold
+/// curves in (Ω, f_a) at f_m 0.05 are those in (Ω, f_m) at f_a 0.1 with f_m = 0.1 · 0.05/f_a.
+/// Every point of the f_a map's fold curves is matched by a crossing of the f_m map's fold
+/// curves at the rescaled value, to 1e-6 in Ω (both located to 1e-7 or better).
+#[test]
+fn fold_curves_depend_on_f_m_over_f_a_only() {
+    let fa = request("dynamics.f_a", 0.1, (0.60, 0.66), (0.0893, 0.125), &[0.1]);
+    let (m_fa, _) = run(&seed_pair(), &fa);
+    let checked = folds_on_the_f_m_map(&m_fa, 5, |f_a| 0.1 * 0.05 / f_a, 0.04..=0.056);
     assert!(checked >= 4, "only {checked} fold points compared");
 }
 
@@ -235,8 +248,6 @@ fn fold_curves_depend_on_f_m_over_f_a_only() {
 #[test]
 fn fold_curves_in_torque_are_the_f_m_curves_rescaled() {
     let sweep = seed_pair();
-    let fm = request("dynamics.f_m", 0.05, (0.60, 0.66), (0.04, 0.056), &[0.05]);
-    let (m_fm, plane_fm) = run(&sweep, &fm);
     let c = Coefficients::from_sweep(&sweep).unwrap();
     let t0 = sweep.operating.torque_nm;
     let b_um = c.f_pm_n / (sweep.dynamics.f_a * c.k_mean_n_per_m) * 1e6;
@@ -257,28 +268,8 @@ fn fold_curves_in_torque_are_the_f_m_curves_rescaled() {
     let window = (t0 * 0.05 / 0.056, t0 * 0.05 / 0.04);
     let req = request("operating.torque_nm", t0, (0.60, 0.66), window, &[t0]);
     let (m_t, _) = run(&torque_sweep, &req);
-    let mut checked = 0;
-    for curve in m_t.curves.iter().filter(|c| c.kind == CurveKind::Fold) {
-        for p in curve.points.iter().step_by(2) {
-            let v = 0.05 * t0 / p.value;
-            // inside the f_m window, off its edges (where its curves end)
-            if !(0.0405..=0.0555).contains(&v) {
-                continue;
-            }
-            let got = omegas_at(&plane_fm, &m_fm.curves, CurveKind::Fold, v);
-            let d = got
-                .iter()
-                .map(|g| (g - p.omega).abs())
-                .fold(f64::INFINITY, f64::min);
-            assert!(
-                d < 1e-6,
-                "T = {} N m: fold at Omega {}; the f_m map at {v} has folds at {got:?}",
-                p.value,
-                p.omega
-            );
-            checked += 1;
-        }
-    }
+    // inside the f_m window, off its edges (where its curves end)
+    let checked = folds_on_the_f_m_map(&m_t, 2, |t| 0.05 * t0 / t, 0.0405..=0.0555);
     assert!(checked >= 4, "only {checked} fold points compared");
 }
 
