@@ -4,8 +4,8 @@
 //! monodromy's tangent vectors too, so the ratio of wall times, from the same run, is printed
 //! beside it).
 //!
-//! The map is the docs' figure's: `sweeps/boundaries-seed.toml` in (Ω, f_m) over Ω 0.5–0.8
-//! and f_m 0.01–0.12 from f_m 0.05. The grid is counted, not run whole: one of its lines (f_m
+//! The map is the low-Ω part of the docs' figure: `sweeps/boundaries-seed.toml` in (Ω, f_m)
+//! over Ω 0.5–0.8 and f_m 0.01–0.12 from f_m 0.05. The grid is counted, not run whole: one of its lines (f_m
 //! 0.05, Ω at steps of 1e-3 up and down across the window, each Ω from the previous one's
 //! state, as a continuation sweep runs) is integrated, and its steps times the number of
 //! lines, 0.11/0.005 + 1 = 23, is the grid's cost (the lines differ in cost only by their
@@ -15,7 +15,7 @@ use crate::continuation::boundaries::{map, CurveSettings, Request, Window};
 use crate::dynamics::{initial_state, run_orbit, Model, OrbitSettings};
 use std::time::Instant;
 
-/// The figure's window: Ω, f_m.
+/// The window (the figure's low-Ω part): Ω, f_m.
 const OMEGA: (f64, f64) = (0.5, 0.8);
 /// The key range.
 const VALUE: (f64, f64) = (0.01, 0.12);

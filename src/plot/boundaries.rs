@@ -2,8 +2,8 @@
 //! a map in the plane (Ω, key), coloured by kind (P-1 solid, longer periods dashed), with the
 //! codimension-2 points marked, optionally over the classes of a brute-force `[grid]` sweep of
 //! the same plane (one cell per grid point and Ω), over Ω or over the pinion speed in r/min
-//! ([`Overlay::in_pinion_speed`]). The legend sits in the lower left, where
-//! the low-f_m, low-Ω corner of a map is one regime (upper right over speed and torque, where
+//! ([`Overlay::in_pinion_speed`]). The legend sits in the lower right, where
+//! the low-f_m, high-Ω corner of a map is one regime (upper right over speed and torque, where
 //! high torque and speed are).
 
 use super::{atomic_png, draw_err, PlotError, FONT, LABEL_SIZE, TICK_SIZE, TITLE_SIZE};
@@ -39,8 +39,9 @@ pub struct Overlay {
     pub x_desc: String,
     /// The vertical axis' label.
     pub y_desc: String,
-    /// The legend in the upper right instead of the lower left (where an operating map over
-    /// speed and torque has its low-torque resonances).
+    /// The legend in the upper right (over speed and torque, where high torque and speed are
+    /// one regime) instead of the lower right (over Ω and a key such as f_m, where high Ω at
+    /// small f_m is).
     pub legend_upper_right: bool,
 }
 
@@ -170,7 +171,7 @@ pub fn draw(overlay: &Overlay, under: &[Cell], title: &str, path: &Path) -> Resu
         let corner = if overlay.legend_upper_right {
             (x1, y1)
         } else {
-            (x0, y0)
+            (x1, y0)
         };
         draw_class_legend(&mut chart, under, corner, &err)?;
         draw_curves(&mut chart, overlay, &err)?;
@@ -183,7 +184,7 @@ pub fn draw(overlay: &Overlay, under: &[Cell], title: &str, path: &Path) -> Resu
             .position(if overlay.legend_upper_right {
                 SeriesLabelPosition::UpperRight
             } else {
-                SeriesLabelPosition::LowerLeft
+                SeriesLabelPosition::LowerRight
             })
             .draw()
             .map_err(&err)?;
