@@ -296,8 +296,7 @@ pub fn run(args: &BoundariesArgs) -> anyhow::Result<()> {
         Some(s) => list(s)?,
         None => Vec::new(),
     };
-    // the keys a boundary reads are those of a branch of periodic orbits (`continue`)
-    let loaded = args.sweep.load(crate::config::live::Reader::Continue)?;
+    let loaded = args.sweep.load(crate::config::live::Reader::Boundaries)?;
     let file = &loaded.file;
     let cache = PathBuf::from("results").join(&file.name).join("cache");
     let coeffs = crate::mesh::Coefficients::tooth_only(file).context("model coefficients")?;

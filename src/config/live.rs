@@ -31,6 +31,8 @@ pub enum Reader {
     Basins,
     /// `gearsweep continue`: a branch of periodic orbits.
     Continue,
+    /// `gearsweep boundaries`: boundary curves in (Ω, key), over a window of its own.
+    Boundaries,
     /// `gearsweep sweep`, `plan`, `slurm submit` (and `run-unit`, which computes their plan).
     Sweep,
 }
@@ -45,6 +47,7 @@ impl Reader {
             Reader::Orbit => "gearsweep orbit",
             Reader::Basins => "gearsweep basins",
             Reader::Continue => "gearsweep continue",
+            Reader::Boundaries => "gearsweep boundaries",
             Reader::Sweep => "gearsweep sweep",
         }
     }
@@ -90,7 +93,7 @@ pub struct Rule {
     pub why: &'static str,
 }
 
-use Reader::{Basins, Chain, Continue, Mesh, Orbit, Sweep, Tehl};
+use Reader::{Basins, Boundaries, Chain, Continue, Mesh, Orbit, Sweep, Tehl};
 
 const fn is(key: &'static str, values: &'static [&'static str]) -> Req {
     Req {
@@ -121,13 +124,15 @@ const fn lacks_leaf(key: &'static str) -> Req {
 }
 
 /// The dynamics at one Ω (no flash record).
-const ONE_OMEGA: &[Reader] = &[Orbit, Basins, Continue];
+const ONE_OMEGA: &[Reader] = &[Orbit, Basins, Continue, Boundaries];
 /// Every command that integrates the dynamics.
-const DYNAMICS: &[Reader] = &[Orbit, Basins, Continue, Sweep];
+const DYNAMICS: &[Reader] = &[Orbit, Basins, Continue, Boundaries, Sweep];
 /// Every command that may solve an oil film.
-const FILM_READERS: &[Reader] = &[Chain, Tehl, Orbit, Basins, Continue, Sweep];
+const FILM_READERS: &[Reader] = &[Chain, Tehl, Orbit, Basins, Continue, Boundaries, Sweep];
 /// Every command.
-const ALL: &[Reader] = &[Mesh, Chain, Tehl, Orbit, Basins, Continue, Sweep];
+const ALL: &[Reader] = &[
+    Mesh, Chain, Tehl, Orbit, Basins, Continue, Boundaries, Sweep,
+];
 
 const NEVER: &[&[Req]] = &[];
 /// The coefficients from the chain.
@@ -230,7 +235,7 @@ pub const RULES: &[Rule] = &[
     Rule {
         keys: &["tehl.thermal"],
         except: &[],
-        readers: &[Mesh, Chain, Orbit, Basins, Continue, Sweep],
+        readers: &[Mesh, Chain, Orbit, Basins, Continue, Boundaries, Sweep],
         live_when: NEVER,
         why: "only `gearsweep tehl line` reads it; chain.variant says which film the chain uses",
     },
@@ -342,7 +347,7 @@ pub const RULES: &[Rule] = &[
     Rule {
         keys: &["tehl.tangent_load_step"],
         except: &[],
-        readers: &[Chain, Orbit, Basins, Continue, Sweep],
+        readers: &[Chain, Orbit, Basins, Continue, Boundaries, Sweep],
         live_when: &[&[is("tehl.oil_stiffness", &["tangent"])]],
         why: "only the tangent film stiffness perturbs the load",
     },
@@ -447,7 +452,14 @@ pub const RULES: &[Rule] = &[
     Rule {
         keys: &["sweep.omega_min", "sweep.omega_max"],
         except: &[],
-        readers: ONE_OMEGA,
+        readers: &[Boundaries],
+        live_when: NEVER,
+        why: "the window comes from the command line, and a table in speed spans the window",
+    },
+    Rule {
+        keys: &["sweep.omega_min", "sweep.omega_max"],
+        except: &[],
+        readers: &[Orbit, Basins, Continue],
         live_when: &[FOLLOW],
         why: "one Ω comes from the command line; the range only spans the chain's table in \
               speed",
@@ -479,7 +491,7 @@ pub const RULES: &[Rule] = &[
     Rule {
         keys: &["basins."],
         except: &[],
-        readers: &[Orbit, Continue],
+        readers: &[Orbit, Continue, Boundaries],
         live_when: NEVER,
         why: "[basins] is read only by `gearsweep basins` and a basin sweep",
     },

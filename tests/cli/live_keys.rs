@@ -203,6 +203,25 @@ fn result(reader: Reader, file: &SweepFile) -> String {
             let o = run(&c, &file.dynamics, &req).unwrap_or_else(|e| panic!("{e}"));
             format!("{:?} {:?}", o.attractor, o.branches)
         }
+        Reader::Boundaries => {
+            use gearsweep::continuation::boundaries::{map, CurveSettings, Request, Window};
+            let (_, c) = model_at(0.6);
+            let f_m = file.dynamics.f_m;
+            let req = Request {
+                key: "dynamics.f_m".into(),
+                from_value: f_m,
+                window: Window {
+                    omega: (0.55, 0.75),
+                    value: (0.9 * f_m, 1.1 * f_m),
+                },
+                slices: vec![f_m],
+                max_period: 1,
+                settings: CurveSettings::default(),
+            };
+            let m = map(&c, &file.dynamics, &req).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!m.curves.is_empty(), "no curve to compare: {:?}", m.failed);
+            format!("{:?} {:?}", m.curves, m.codim2)
+        }
         Reader::Sweep => sweep_result(file),
         Reader::Tehl => unreachable!("`gearsweep tehl` is checked through the binary"),
     }
@@ -434,6 +453,16 @@ fn a_basin_study_reads_no_branches_no_flash_and_not_the_components_it_spans() {
         "basins.ranges",
         "[[0.0, 2.0], [-1.0, 1.0]]",
     );
+}
+
+/// `gearsweep boundaries` reads what a continuation does, but the Ω range of `[sweep]`: its
+/// window comes from the command line.
+#[test]
+fn boundaries_read_the_dynamics_but_not_the_sweep_range() {
+    inert_keys_change_nothing(Reader::Boundaries, TOOTH_ONLY, 80);
+    let tree = live::resolved_tree(&validated(&config(TOOTH_ONLY)));
+    assert!(live::inert_in(&tree, Reader::Boundaries, "sweep.omega_min").is_some());
+    live_key_changes_it(Reader::Boundaries, TOOTH_ONLY, "dynamics.zeta_m", "0.05");
 }
 
 #[test]
