@@ -191,10 +191,22 @@ pub fn crossings(plane: &Plane, curve: &Curve, value: f64, s: &CurveSettings) ->
 }
 
 /// Whether `seed` lies on `curve`: the same kind and period, and a crossing of its key value
-/// within [`SAME_SEED`] of its Ω.
+/// within [`SAME_SEED`] of its Ω — or an end of the curve there (a curve that returns to the
+/// window's edge it started from ends at the seed value to round-off, 1e-11 inside it, where
+/// no crossing is seen; measured on the seed pair's torque map, whose arcs from the 500 N m
+/// edge back to it were traced twice, once from each end).
 fn on_curve(plane: &Plane, curve: &Curve, seed: &Seed, s: &CurveSettings) -> bool {
     if curve.kind != seed.kind || curve.period != seed.period {
         return false;
+    }
+    let tiny = 1e-9 * seed.value.abs().max(f64::MIN_POSITIVE);
+    let ends = [curve.points.first(), curve.points.last()];
+    if ends
+        .into_iter()
+        .flatten()
+        .any(|p| (p.value - seed.value).abs() <= tiny && (p.omega - seed.omega).abs() < SAME_SEED)
+    {
+        return true;
     }
     let near = curve.points.windows(2).any(|w| {
         let (a, b) = (w[0].value - seed.value, w[1].value - seed.value);
@@ -244,12 +256,13 @@ pub struct Codim2Point {
     pub on: Vec<usize>,
 }
 
-/// Two located codimension-2 points within this in Ω and μ are one.
+/// Two located codimension-2 points within this in Ω and in the continued coordinate
+/// u = μ/scale are one (μ in its own unit: 1e-6 N m would split one torque point in two).
 const SAME_CODIM2: f64 = 1e-6;
 
 /// The codimension-2 points of all curves, each once (the same kind and period within
-/// [`SAME_CODIM2`] in Ω and μ).
-fn unique_codim2(curves: &[Curve]) -> Vec<Codim2Point> {
+/// [`SAME_CODIM2`] in Ω and in μ/`scale`).
+fn unique_codim2(curves: &[Curve], scale: f64) -> Vec<Codim2Point> {
     let mut out: Vec<Codim2Point> = Vec::new();
     for (k, curve) in curves.iter().enumerate() {
         for c in &curve.codim2 {
@@ -257,7 +270,7 @@ fn unique_codim2(curves: &[Curve]) -> Vec<Codim2Point> {
                 d.kind == c.kind
                     && d.period == curve.period
                     && (d.point.omega - c.point.omega).abs() < SAME_CODIM2
-                    && (d.point.value - c.point.value).abs() < SAME_CODIM2
+                    && (d.point.value - c.point.value).abs() < SAME_CODIM2 * scale
             };
             match out.iter_mut().find(same) {
                 Some(d) => {
@@ -330,7 +343,7 @@ pub fn map(
     Ok(Map {
         key: req.key.clone(),
         window: w,
-        codim2: unique_codim2(&curves),
+        codim2: unique_codim2(&curves, plane.scale()),
         slices,
         seeds: all,
         curves,
