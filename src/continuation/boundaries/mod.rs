@@ -157,14 +157,18 @@ fn check(req: &Request) -> Result<(), BoundaryError> {
 }
 
 /// Where `curve` crosses the key value `value`: each crossing located on the curve to the
-/// settings' `locate_tol`.
+/// settings' `locate_tol`; a point of the curve at the value to round-off ([`at_value`]: a
+/// curve's end clipped to the window's edge lies 1e-11 inside it) is a crossing.
 pub fn crossings(plane: &Plane, curve: &Curve, value: f64, s: &CurveSettings) -> Vec<CurvePoint> {
     let mut out = Vec::new();
     for w in curve.points.windows(2) {
         let (p, q) = (&w[0], &w[1]);
         let (a, b) = (p.value - value, q.value - value);
-        if a == 0.0 {
+        if at_value(p.value, value) {
             out.push(p.clone());
+            continue;
+        }
+        if at_value(q.value, value) {
             continue;
         }
         if a * b >= 0.0 {
@@ -183,11 +187,16 @@ pub fn crossings(plane: &Plane, curve: &Curve, value: f64, s: &CurveSettings) ->
         }
     }
     if let Some(last) = curve.points.last() {
-        if last.value == value && curve.points.len() > 1 {
+        if at_value(last.value, value) && curve.points.len() > 1 {
             out.push(last.clone());
         }
     }
     out
+}
+
+/// Whether a curve point's key value `v` is `value` to round-off (1e-9 relative).
+fn at_value(v: f64, value: f64) -> bool {
+    (v - value).abs() <= 1e-9 * value.abs().max(f64::MIN_POSITIVE)
 }
 
 /// Whether `seed` lies on `curve`: the same kind and period, and a crossing of its key value
@@ -199,12 +208,11 @@ fn on_curve(plane: &Plane, curve: &Curve, seed: &Seed, s: &CurveSettings) -> boo
     if curve.kind != seed.kind || curve.period != seed.period {
         return false;
     }
-    let tiny = 1e-9 * seed.value.abs().max(f64::MIN_POSITIVE);
     let ends = [curve.points.first(), curve.points.last()];
     if ends
         .into_iter()
         .flatten()
-        .any(|p| (p.value - seed.value).abs() <= tiny && (p.omega - seed.omega).abs() < SAME_SEED)
+        .any(|p| at_value(p.value, seed.value) && (p.omega - seed.omega).abs() < SAME_SEED)
     {
         return true;
     }
