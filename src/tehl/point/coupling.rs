@@ -54,7 +54,7 @@ impl CoupledFilm for PointSolver {
         let (cycles, updates, max) = (pc.thermal_cycles, pc.max_thermal_updates, pc.max_cycles);
         let rec = match self.converge(lub, cycles, change) {
             Ok(r) => r,
-            Err(PointError::NotConverged { .. }) => {
+            Err(PointError::NotConverged { .. } | PointError::CyclesRefused { .. }) => {
                 let top = self.mg.levels.len() - 1;
                 self.mg.measure(top, lub, &self.ph)
             }
@@ -67,7 +67,10 @@ impl CoupledFilm for PointSolver {
     }
 
     fn restartable(e: &PointError) -> bool {
-        matches!(e, PointError::NotConverged { .. })
+        matches!(
+            e,
+            PointError::NotConverged { .. } | PointError::CyclesRefused { .. }
+        )
     }
 
     fn solution(
@@ -79,6 +82,19 @@ impl CoupledFilm for PointSolver {
         self.mirror_temperatures();
         let sol = self.finish(lub, updates, change);
         (sol, sol.heat)
+    }
+
+    fn trace(&self, update: usize, change: f64, hottest: f64) {
+        let last = self.mg.history.last();
+        eprintln!(
+            "point thermal update {update}: change {change:.3e} K, hottest {hottest:.1} K, \
+             {} cycles, residual {:.3e}, relaxation factor {:.3}, largest change at node \
+             {:?} (column, row, layer)",
+            self.cycles,
+            last.map_or(f64::NAN, |r| r.residual),
+            self.mg.relax_scale,
+            self.change_at
+        );
     }
 
     fn diverged(&self, p: &ThermalProgress, reason: &'static str) -> PointError {

@@ -16,6 +16,62 @@ pub enum PointError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// The contact is outside the range the solver is made for, told before any work: the
+    /// quantity, its value, the limit and the physical reason.
+    #[error("point contact out of range: {quantity} = {value:.4e} above {limit:.4e}: {reason}")]
+    OutOfRange {
+        /// Which quantity (`p_hertz_pa`, `moes_m`).
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// The limit.
+        limit: f64,
+        /// Why the limit.
+        reason: &'static str,
+    },
+    /// A V-cycle was refused (non-finite residual or a residual growing more than tenfold)
+    /// and every retry with half the relaxation was refused too; the state before it was
+    /// restored.
+    #[error(
+        "point TEHL V-cycle refused {refusals} times on the {nodes}-node grid at F = \
+         {load_n:.6e} N: residual {residual:.3e} after it against {previous:.3e} before, \
+         relaxation factor {relaxation:.3e}"
+    )]
+    CyclesRefused {
+        /// Refusals in a row.
+        refusals: usize,
+        /// Nodes per direction of the level.
+        nodes: usize,
+        /// The last refused cycle's residual (may be NaN).
+        residual: f64,
+        /// The residual before it.
+        previous: f64,
+        /// The relaxation factor left.
+        relaxation: f64,
+        /// Load of the stage, N.
+        load_n: f64,
+    },
+    /// The direct solve failed and the continuation in load from a lighter contact did not
+    /// reach the contact: how far it got and why it stopped.
+    #[error(
+        "point TEHL continuation failed ({reason}) at F = {load_n:.6e} N: reached \
+         {load_fraction:.4} of the load in {steps} steps from {start_fraction:.4}; the direct \
+         solve: {direct}"
+    )]
+    ContinuationFailed {
+        /// Why it stopped.
+        reason: &'static str,
+        /// The highest load fraction solved (0 when none was).
+        load_fraction: f64,
+        /// The lightest fraction it started from.
+        start_fraction: f64,
+        /// Continuation steps taken.
+        steps: usize,
+        /// Load, N.
+        load_n: f64,
+        /// The direct solve's error, as text.
+        direct: String,
+    },
     /// The cycle limit was reached.
     #[error(
         "point TEHL did not converge in {cycles} V-cycles at F = {load_n:.6e} N, R_x = \

@@ -47,6 +47,12 @@
 //! the tolerance 2e-5), so the solve stops on the Reynolds residual, 6–9 cycles at 129 nodes
 //! instead of 15–17, with h_c within 5e-4 of the fully converged one (1e-5–2e-4 at 257).
 //!
+//! Guards (docs/tehl-point.md "Robustness"): every cycle is tried from a saved P and H00 and
+//! refused when its residual is not finite or grows more than tenfold — restored, the
+//! relaxation factor halved, retried at most six times; a stall over four cycles lowers the
+//! factor's ceiling, a run of fast cycles lets it grow back. The start may be made on a finer
+//! level than the coarsest (`Multigrid::start`) while the cycles keep every level.
+//!
 //! Transfers: injection of P, full weighting of the residual (set to zero where P = 0 and the
 //! equation asks for negative pressure), bilinear interpolation of the coarse-grid correction
 //! and of the FMG start. Work units: relaxation sweeps weighted by the level's share of the
@@ -61,6 +67,9 @@ use serde::Serialize;
 /// Lowest film thickness (in units of the reference film H_ref) at which the flow
 /// coefficients are evaluated: a coarse-grid iterate may touch or cross H = 0 transiently.
 const H_FLOOR: f64 = 1e-3;
+
+/// The history has room for this many solves' cycles (a continuation's stages).
+const HISTORY_STAGES: usize = 8;
 
 /// Scales and physics of the current contact, shared by every level.
 #[derive(Debug, Clone, Copy)]
@@ -118,6 +127,16 @@ pub struct CycleRecord {
     pub h_c_over_ref: f64,
     /// Work units spent so far (relaxation sweeps on the finest grid).
     pub work_units: f64,
+    /// The factor on both relaxation factors the cycle ran with (1: `relax_gauss_seidel`,
+    /// `relax_jacobi` as configured; lowered by refused cycles and stalls, "Guards" below).
+    pub relaxation: f64,
+    /// Cycles refused (and retried with half the relaxation) before this one was accepted.
+    pub refused: usize,
+    /// The load of the stage this cycle belongs to over the contact's load (1 but in a
+    /// continuation, `solver.rs`).
+    pub load_fraction: f64,
+    /// The entrainment speed of the stage over the contact's (1 but in a continuation).
+    pub speed_fraction: f64,
 }
 
 /// One grid level: the unknowns, the frozen coefficients and work space.
@@ -136,6 +155,9 @@ pub(super) struct Level {
     pub res: Vec<f64>,
     /// P as injected from the finer grid (for the correction).
     pub p_start: Vec<f64>,
+    /// P and H00 before the cycle being tried (restored when it is refused).
+    p_save: Vec<f64>,
+    h00_save: f64,
     pub ex: Vec<f64>,
     /// Tangent x-coefficient −∂q/∂g (scaled like ex; equal to it for a Newtonian film): the
     /// relaxation's Jacobian, so a shear-thinning film is not over-relaxed.
@@ -184,6 +206,8 @@ impl Level {
             f: z(m),
             res: z(m),
             p_start: z(m),
+            p_save: z(m),
+            h00_save: 0.0,
             ex: z(m),
             tx: z(m),
             ey: z(m),
@@ -543,7 +567,46 @@ pub(super) struct Multigrid {
     pub gamma: usize,
     /// The coarsest level in use for the current contact.
     pub first: usize,
+    /// The level the full-multigrid start is made on (`first` unless its film was refused,
+    /// `PointSolver::start`); the cycles still use every level from `first`.
+    pub start: usize,
+    /// The adaptive factor on the relaxation factors, and the ceiling the stall rule sets.
+    pub relax_scale: f64,
+    relax_ceiling: f64,
+    /// Accepted cycles in a row that at least halved the residual (the factor grows back).
+    good_streak: usize,
+    /// The finest-grid residuals of the last cycles, newest last (the stall rule).
+    recent: [f64; STALL_WINDOW],
+    /// Cycles refused in the current solve.
+    pub refused: usize,
+    /// The load and speed fractions of the current stage (stamped on each record).
+    pub load_fraction: f64,
+    pub speed_fraction: f64,
 }
+
+/// Cycles of the start on its level (`Multigrid::coarse_start`).
+const START_CYCLES: usize = 4;
+
+/// A cycle is refused when its residual is not finite or above this multiple of the
+/// residual before it.
+const REFUSE_GROWTH: f64 = 10.0;
+
+/// At most this many refusals (each halving the relaxation) for one cycle.
+pub(super) const MAX_REFUSALS: usize = 6;
+
+/// The stall rule: the residual compared with that many cycles before.
+const STALL_WINDOW: usize = 4;
+
+/// … a stall when it fell by less than this factor over the window: the ceiling on the
+/// relaxation factor is lowered by [`STALL_LOWERING`], not below [`STALL_FLOOR`].
+const STALL_RATIO: f64 = 0.7;
+const STALL_LOWERING: f64 = 0.7;
+const STALL_FLOOR: f64 = 0.35;
+
+/// After this many accepted cycles in a row that halved the residual the factor grows by
+/// [`RECOVERY`] (up to the ceiling).
+const RECOVERY_STREAK: usize = 3;
+const RECOVERY: f64 = 1.5;
 
 impl Multigrid {
     /// Levels for `cfg` (validated), `nz` layers across the film.
@@ -562,9 +625,19 @@ impl Multigrid {
             cfg: cfg.clone(),
             col: Column::new(nz),
             work_units: 0.0,
-            history: Vec::with_capacity(cfg.max_cycles + 16 * cfg.fmg_cycles * depth + 64),
+            history: Vec::with_capacity(
+                HISTORY_STAGES * (cfg.max_cycles + 16 * cfg.fmg_cycles * depth) + 64,
+            ),
             gamma: cfg.cycle_index,
             first: 0,
+            start: 0,
+            relax_scale: 1.0,
+            relax_ceiling: 1.0,
+            good_streak: 0,
+            recent: [f64::INFINITY; STALL_WINDOW],
+            refused: 0,
+            load_fraction: 1.0,
+            speed_fraction: 1.0,
         }
     }
 
@@ -592,8 +665,24 @@ impl Multigrid {
         self.first = (0..=top)
             .find(|&l| self.levels[l].hx <= limit)
             .unwrap_or(top);
+        self.start = self.first;
+    }
+
+    /// A new solve: no work, no history, the relaxation factor back to the configured one,
+    /// no refusals.
+    pub fn reset_guards(&mut self) {
         self.work_units = 0.0;
         self.history.clear();
+        self.refused = 0;
+        self.reset_relaxation();
+    }
+
+    /// The relaxation factor back to the configured one (a new stage of a continuation).
+    pub fn reset_relaxation(&mut self) {
+        self.relax_scale = 1.0;
+        self.relax_ceiling = 1.0;
+        self.good_streak = 0;
+        self.recent = [f64::INFINITY; STALL_WINDOW];
     }
 
     /// Levels in use.
@@ -614,10 +703,11 @@ impl Multigrid {
         let (second, cfg) = (self.second_order, &self.cfg);
         let lv = &mut self.levels[l];
         lv.classify(second, cfg.switch_ratio);
-        lv.gauss_seidel_lines(second, cfg.relax_gauss_seidel);
+        let scale = self.relax_scale;
+        lv.gauss_seidel_lines(second, scale * cfg.relax_gauss_seidel);
         lv.film(ph);
         refresh_couette(lv);
-        lv.jacobi_distributive(second, cfg.relax_jacobi);
+        lv.jacobi_distributive(second, scale * cfg.relax_jacobi);
         let finest = self.levels[self.levels.len() - 1].p.len() as f64;
         self.work_units += self.levels[l].p.len() as f64 / finest;
     }
@@ -738,21 +828,41 @@ impl Multigrid {
         f.h00 += c.h00 - c.h00_start;
     }
 
-    /// Full multigrid: the Hertzian start `init` on the coarsest grid (already in level 0's
-    /// P and H00), coarsest sweeps, then each finer level from the interpolated coarser
-    /// solution with `fmg_cycles` V-cycles. Records each cycle.
-    pub fn full_multigrid(&mut self, lub: &Lubricant, ph: &Physics) {
-        let top = self.levels.len() - 1;
+    /// The start on level `start`: the Hertzian pressure already in its P and H00, four
+    /// cycles on it (on the coarsest level, load-relaxed sweeps). Returns its record (appended
+    /// to the history); the caller refuses it when its central film is not positive
+    /// ("Robustness" in docs/tehl-point.md).
+    pub fn coarse_start(&mut self, lub: &Lubricant, ph: &Physics) -> CycleRecord {
         for lv in &mut self.levels {
             lv.g = ph.load;
             lv.f.fill(0.0);
         }
-        let first = self.first;
-        for _ in 0..4 {
-            self.v_cycle(first, lub, ph);
+        let start = self.start;
+        let mut rec = self.measure(start, lub, ph);
+        self.clear_window();
+        for k in 0..START_CYCLES {
+            // the first cycle from the Hertz pressure may raise the residual: only a
+            // non-finite one is refused
+            let prev = if k == 0 { f64::INFINITY } else { rec.residual };
+            match self.guarded_cycle(start, lub, ph, prev, None) {
+                Ok(r) => rec = r,
+                Err(r) => {
+                    rec = r;
+                    break;
+                }
+            }
         }
-        self.record(first, lub, ph, 0.0);
-        for l in first + 1..=top {
+        self.levels[start].f.fill(0.0);
+        self.levels[start].g = ph.load;
+        rec
+    }
+
+    /// The rest of the full multigrid from the coarsest grid's solution: each finer level
+    /// from the interpolated coarser one with `fmg_cycles` guarded V-cycles. Records each
+    /// cycle; `Err` with the last record when a cycle is refused [`MAX_REFUSALS`] times.
+    pub fn fmg_levels(&mut self, lub: &Lubricant, ph: &Physics) -> Result<(), CycleRecord> {
+        let top = self.levels.len() - 1;
+        for l in self.start + 1..=top {
             let (lo, hi) = self.levels.split_at_mut(l);
             let (c, f) = (&lo[l - 1], &mut hi[0]);
             f.p.fill(0.0);
@@ -761,33 +871,109 @@ impl Multigrid {
             if ph.thermal {
                 prolong_temperature(c, f, self.nz);
             }
+            let mut rec = self.measure(l, lub, ph);
+            self.clear_window();
             for _ in 0..self.cfg.fmg_cycles {
-                self.v_cycle(l, lub, ph);
-                self.record(l, lub, ph, 0.0);
+                rec = self.guarded_cycle(l, lub, ph, rec.residual, None)?;
             }
             // the coarser levels are FAS work space from here on
             self.levels[l - 1].f.fill(0.0);
             self.levels[l - 1].g = ph.load;
         }
+        Ok(())
     }
 
-    /// Level `l`'s residual, load residual and central film, with the load step `load_step`
-    /// taken after the cycle; appends a record.
-    pub fn record(
+    /// One V-cycle on level `l` that is refused when it makes the residual non-finite or
+    /// more than [`REFUSE_GROWTH`] times `prev` (a finite `prev`): P and H00 are restored,
+    /// the relaxation halved and the cycle tried again, at most [`MAX_REFUSALS`] times. With
+    /// `load_cap`, the load step (`balance_load`) after the cycle. The accepted cycle's record
+    /// is appended; `Err` with the last refused one (the state restored) when none was.
+    pub fn guarded_cycle(
         &mut self,
         l: usize,
         lub: &Lubricant,
         ph: &Physics,
-        load_step: f64,
-    ) -> CycleRecord {
-        let rec = CycleRecord {
-            load_step,
-            ..self.measure(l, lub, ph)
-        };
+        prev: f64,
+        load_cap: Option<f64>,
+    ) -> Result<CycleRecord, CycleRecord> {
+        self.save(l);
+        let mut refused = 0;
+        loop {
+            self.v_cycle(l, lub, ph);
+            let step = load_cap.map_or(0.0, |cap| self.balance_load(l, ph, cap));
+            let rec = CycleRecord {
+                load_step: step,
+                refused,
+                ..self.measure(l, lub, ph)
+            };
+            let bad = !(rec.residual.is_finite() && rec.load_residual.is_finite())
+                || (prev.is_finite() && rec.residual > REFUSE_GROWTH * prev);
+            if !bad {
+                self.adapt(rec.residual, prev);
+                self.push(rec);
+                return Ok(rec);
+            }
+            self.restore(l);
+            refused += 1;
+            self.refused += 1;
+            self.relax_ceiling = (STALL_LOWERING * self.relax_scale)
+                .min(self.relax_ceiling)
+                .max(STALL_FLOOR);
+            self.relax_scale *= 0.5;
+            self.good_streak = 0;
+            if refused > MAX_REFUSALS {
+                return Err(rec);
+            }
+        }
+    }
+
+    /// The adaptive relaxation after an accepted cycle with residual `r` (from `prev`): a
+    /// stall over the last [`STALL_WINDOW`] cycles lowers the ceiling (and the factor); a run
+    /// of fast cycles lets the factor grow back towards the ceiling.
+    fn adapt(&mut self, r: f64, prev: f64) {
+        let old = self.recent[0];
+        self.recent.rotate_left(1);
+        self.recent[STALL_WINDOW - 1] = r;
+        if old.is_finite() && r > STALL_RATIO * old {
+            self.relax_ceiling = (STALL_LOWERING * self.relax_ceiling).max(STALL_FLOOR);
+            self.relax_scale = self.relax_scale.min(self.relax_ceiling);
+            self.recent = [f64::INFINITY; STALL_WINDOW];
+            self.recent[STALL_WINDOW - 1] = r;
+        }
+        if r < 0.5 * prev {
+            self.good_streak += 1;
+        } else {
+            self.good_streak = 0;
+        }
+        if self.good_streak >= RECOVERY_STREAK {
+            self.relax_scale = (RECOVERY * self.relax_scale).min(self.relax_ceiling);
+            self.good_streak = 0;
+        }
+    }
+
+    /// Forget the residual window (a new level or a new stage starts).
+    pub fn clear_window(&mut self) {
+        self.recent = [f64::INFINITY; STALL_WINDOW];
+        self.good_streak = 0;
+    }
+
+    fn save(&mut self, l: usize) {
+        let lv = &mut self.levels[l];
+        lv.p_save.copy_from_slice(&lv.p);
+        lv.h00_save = lv.h00;
+    }
+
+    fn restore(&mut self, l: usize) {
+        let lv = &mut self.levels[l];
+        lv.p.copy_from_slice(&lv.p_save);
+        lv.h00 = lv.h00_save;
+    }
+
+    /// Append `rec` to the history while it has room (it never reallocates).
+    fn push(&mut self, rec: CycleRecord) {
         if self.history.len() < self.history.capacity() {
             self.history.push(rec);
         }
-        rec
     }
 
     /// Level `l`'s residual, load residual and central film (film and coefficients
@@ -806,6 +992,10 @@ impl Multigrid {
             load_step: 0.0,
             h_c_over_ref: h_c / ph.h_ref,
             work_units: self.work_units,
+            relaxation: self.relax_scale,
+            refused: 0,
+            load_fraction: self.load_fraction,
+            speed_fraction: self.speed_fraction,
         }
     }
 }

@@ -113,6 +113,17 @@ pub struct PointReport {
     pub hamrock_dowson_h_min_um: f64,
     /// Nijenbanning's isothermal h_c at α*, μm.
     pub nijenbanning_h_c_um: f64,
+    /// Continuation steps in load that reached the contact (0: the direct solve converged;
+    /// docs/tehl-point.md "Robustness").
+    pub continuation_steps: usize,
+    /// The load fraction the continuation started from (1: none).
+    pub load_fraction: f64,
+    /// V-cycles the guards refused (each retried with half the relaxation).
+    pub refused_cycles: usize,
+    /// Coarse levels the full-multigrid start dropped (their film was not positive).
+    pub dropped_levels: usize,
+    /// The factor on the configured relaxation factors at the end.
+    pub relaxation: f64,
     /// The convergence history: one record per cycle.
     pub history: Vec<CycleRecord>,
 }
@@ -181,6 +192,11 @@ impl PointReport {
             hamrock_dowson_h_c_um: hd_c.value * 1e6,
             hamrock_dowson_h_min_um: hd_min.value * 1e6,
             nijenbanning_h_c_um: nij.value * 1e6,
+            continuation_steps: f.continuation_steps,
+            load_fraction: f.load_fraction_start,
+            refused_cycles: f.refused_cycles,
+            dropped_levels: f.dropped_levels,
+            relaxation: f.relaxation,
             history: history.to_vec(),
         }
     }
@@ -273,6 +289,11 @@ impl fmt::Display for PointReport {
             "  solver        converged in {} cycles ({:.0} work units), {} temperature updates, {:.0} ms; residual {:.2e}, load {:.2e}, temperature {:.2e} K; grid {} x {} x {} ({} levels) over x/a_x in [{:.2}, {:.2}], y/a_x in [{:.2}, {:.2}]",
             self.summary.iterations, self.work_units, self.thermal_updates, self.summary.wall_ms, self.residual, self.residual_load,
             self.residual_t_k, g.nx, g.ny, g.nz, g.levels, g.x_over_a_x[0], g.x_over_a_x[1], g.y_over_a_x[0], g.y_over_a_x[1]
+        )?;
+        writeln!(
+            f,
+            "  guards        {} refused cycles, {} coarse levels dropped from the start, relaxation factor {:.3}; continuation: {} load steps from {:.4} of the load",
+            self.refused_cycles, self.dropped_levels, self.relaxation, self.continuation_steps, self.load_fraction
         )?;
         writeln!(
             f,

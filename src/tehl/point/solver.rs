@@ -30,6 +30,11 @@
 //! viscosity); each solve reports their size relative to the heat generated
 //! ([`PointSolution::lateral_heat_fraction`]).
 //!
+//! Robustness (docs/tehl-point.md): contacts above 3.5 GPa or M = 5000 are refused up front;
+//! the start is moved to a finer level when the coarsest cannot carry a positive film; every
+//! cycle is guarded (`multigrid.rs`); a direct isothermal solve that still fails is reached by
+//! continuation in load from a lighter contact, each stage warm-started from the last.
+//!
 //! The problem is symmetric in y: the temperatures are solved on the lines y ≥ 0 and mirrored.
 //! Allocation: [`PointSolver::new`] allocates every buffer; a solve allocates nothing.
 
@@ -50,6 +55,20 @@ use serde::Serialize;
 /// validation's circle and ellipse, less after the next (docs/tehl-point.md); a larger one is an
 /// iterate far from the solution, where a Hertz-shaped step is no estimate of the error.
 const LOAD_STEP_CAP: f64 = 1.0e-3;
+
+/// The coarsest grid's start is refused when its central film is not above this fraction
+/// of the reference film (`PointSolver::start`).
+const START_FILM_MIN: f64 = 0.1;
+
+/// Up-front limits (`check_range`): Hertz pressure, Pa, and Moes M.
+pub const MAX_HERTZ_PA: f64 = 3.5e9;
+pub const MAX_MOES_M: f64 = 5000.0;
+
+/// The continuation in load: the lightest start fraction, the first step's ratio and the
+/// smallest ratio a failed step may be cut to.
+const MIN_LOAD_FRACTION: f64 = 1.0 / 64.0;
+const FIRST_LOAD_RATIO: f64 = 2.0;
+const MIN_LOAD_RATIO: f64 = 1.05;
 
 /// The result of one point-contact solve, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -109,6 +128,16 @@ pub struct PointSolution {
     pub residual_t_k: f64,
     /// Always true for a returned solution.
     pub converged: bool,
+    /// Continuation steps in load that reached the contact (0: the direct solve converged).
+    pub continuation_steps: usize,
+    /// The load fraction the continuation started from (1: none).
+    pub load_fraction_start: f64,
+    /// V-cycles refused by the guards over the whole solve (each retried).
+    pub refused_cycles: usize,
+    /// Coarse levels the full-multigrid start dropped because their film was not positive.
+    pub dropped_levels: usize,
+    /// The factor on the relaxation factors at the end (1: as configured).
+    pub relaxation: f64,
     /// Domain [X_in, X_out, Y_e] in semi-axes a_x (Y ∈ [−Y_e, Y_e]).
     pub domain_semi_axes: [f64; 3],
     /// Nodes in x, y and across the film.
@@ -164,9 +193,19 @@ pub struct PointSolver {
     hertz_k: f64,
     a_y: f64,
     pub(super) cycles: usize,
+    /// The continuation of the current solve: steps, start fraction, dropped levels.
+    continuation_steps: usize,
+    load_fraction_start: f64,
+    dropped_levels: usize,
+    /// The finest pressures and physics of the last continuation stage (the warm start).
+    p_warm: Vec<f64>,
+    ph_warm: Physics,
+    h_c_warm: f64,
     /// Largest residual a station of the energy equation was left at in the last
     /// temperature map, over all rows, K (`Thermal::worst_station_residual_k`).
     pub(super) station_residual_k: f64,
+    /// Where the last temperature map changed most: column, row, layer (`TEHL_TRACE`).
+    pub(super) change_at: [usize; 3],
 }
 
 impl PointSolver {
@@ -188,27 +227,16 @@ impl PointSolver {
             qface: vec![0.0; n],
             row_scratch: vec![0.0; n * nz],
             p_best: vec![0.0; n * n],
+            p_warm: vec![0.0; n * n],
+            h_c_warm: 0.0,
+            continuation_steps: 0,
+            load_fraction_start: 1.0,
+            dropped_levels: 0,
             h00_best: 0.0,
             station_residual_k: 0.0,
-            ph: Physics {
-                a: 1.0,
-                p_h: 1.0,
-                hs: 1.0,
-                u1: 0.0,
-                u2: 0.0,
-                u_e: 1.0,
-                qs: 1.0,
-                c_d: 1.0,
-                lambda: 1.0,
-                h_ref: 1.0,
-                load: 1.0,
-                law: Law::Newtonian,
-                thermal: false,
-                x0: 0.0,
-                y0: 0.0,
-                lx: 1.0,
-                ly: 1.0,
-            },
+            change_at: [0; 3],
+            ph: blank_physics(),
+            ph_warm: blank_physics(),
             contact: PointContact {
                 load_n: 0.0,
                 rx_m: 0.0,
@@ -233,22 +261,52 @@ impl PointSolver {
         &self.mg.history
     }
 
-    /// Solve contact `c`, its temperatures or (`Isothermal`) the film at T0.
+    /// Solve contact `c`, its temperatures or (`Isothermal`) the film at T0: refused up
+    /// front out of range (`check_range`); the direct solve, and when it fails numerically
+    /// the continuation in load from a lighter contact (`continuation`).
     pub fn solve(
         &mut self,
         c: &PointContact,
         lub: &Lubricant,
         temperature: Temperature,
     ) -> Result<PointSolution, PointError> {
-        self.prepare(c, lub)?;
-        self.hertz_start(lub);
-        self.mg.full_multigrid(lub, &self.ph);
+        check_input(c)?;
+        check_range(c, lub)?;
+        self.mg.reset_guards();
         self.cycles = 0;
+        self.continuation_steps = 0;
+        self.load_fraction_start = 1.0;
+        self.dropped_levels = 0;
+        self.set_stage(1.0);
+        match self.solve_isothermal(c, lub) {
+            Ok(()) => {}
+            Err(e) if continuable(&e) => self.continuation(c, lub, e)?,
+            Err(e) => return Err(e),
+        }
+        self.thermal_phase(lub, temperature)
+    }
+
+    /// The direct isothermal solve of `c`: scales, the full-multigrid start, V-cycles.
+    fn solve_isothermal(&mut self, c: &PointContact, lub: &Lubricant) -> Result<(), PointError> {
+        self.prepare(c, lub)?;
+        self.mg.reset_relaxation();
+        self.start(lub)?;
         self.converge(lub, self.cfg.point.max_cycles, 0.0)?;
+        Ok(())
+    }
+
+    /// From the converged isothermal pressures: done (`Isothermal`) or the outer
+    /// temperature iteration.
+    fn thermal_phase(
+        &mut self,
+        lub: &Lubricant,
+        temperature: Temperature,
+    ) -> Result<PointSolution, PointError> {
         if !temperature.is_thermal() {
             return Ok(self.finish(lub, 0, 0.0));
         }
         self.ph.thermal = true;
+        self.mg.clear_window();
         let (cfg, pc) = (&self.cfg, &self.cfg.point);
         let prm = CouplingParams {
             relaxation: cfg.thermal_relaxation,
@@ -260,6 +318,46 @@ impl PointSolver {
             heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
         };
         coupling::iterate(self, lub, &prm, true)
+    }
+
+    /// The full-multigrid start. The coarsest grid's start is refused when its central film
+    /// is not above [`START_FILM_MIN`] H_ref (its deformation error exceeds the film: the
+    /// coarse problem has no positive film, and the start interpolated from it blows up on
+    /// the finer grids); the start then moves to the next finer grid (`dropped_levels`), as
+    /// long as one finer level is left; the cycles still use the coarser levels.
+    fn start(&mut self, lub: &Lubricant) -> Result<(), PointError> {
+        let top = self.mg.levels.len() - 1;
+        loop {
+            self.hertz_start(lub);
+            let rec = self.mg.coarse_start(lub, &self.ph);
+            let good = rec.residual.is_finite() && rec.h_c_over_ref > START_FILM_MIN;
+            if good || self.mg.start + 1 >= top {
+                break;
+            }
+            self.mg.start += 1;
+            self.dropped_levels += 1;
+        }
+        self.mg
+            .fmg_levels(lub, &self.ph)
+            .map_err(|r| self.refused(&r))
+    }
+
+    /// The error of a cycle refused the guard's limit of times (`multigrid.rs`).
+    fn refused(&self, rec: &CycleRecord) -> PointError {
+        PointError::CyclesRefused {
+            refusals: rec.refused + 1,
+            nodes: rec.nodes,
+            residual: rec.residual,
+            previous: self.mg.history.last().map_or(f64::NAN, |r| r.residual),
+            relaxation: self.mg.relax_scale,
+            load_n: self.contact.load_n,
+        }
+    }
+
+    /// Stamp the records of the stage at load fraction `f`.
+    fn set_stage(&mut self, f: f64) {
+        self.mg.load_fraction = f;
+        self.mg.speed_fraction = 1.0;
     }
 
     /// Validate, set the scales, the domain and every level's kernel.
@@ -308,11 +406,11 @@ impl PointSolver {
         Ok(())
     }
 
-    /// Dry Hertz pressure on the coarsest grid, H00 putting the central film at H_ref.
+    /// Dry Hertz pressure on the start level, H00 putting the central film at H_ref.
     fn hertz_start(&mut self, lub: &Lubricant) {
         let (ph, k) = (self.ph, self.hertz_k);
-        let first = self.mg.first;
-        let lv = &mut self.mg.levels[first];
+        let start = self.mg.start;
+        let lv = &mut self.mg.levels[start];
         for j in 0..lv.ny {
             for i in 0..lv.nx {
                 let (x, y) = lv.xy(&ph, i, j);
@@ -328,8 +426,8 @@ impl PointSolver {
         let _ = lub;
     }
 
-    /// V-cycles on the finest grid until converged, at most `max` (counted in `cycles`);
-    /// `dt` is the last temperature change, for the error.
+    /// Guarded V-cycles on the finest grid until converged, at most `max` (counted in
+    /// `cycles`); `dt` is the last temperature change, for the error.
     pub(super) fn converge(
         &mut self,
         lub: &Lubricant,
@@ -338,17 +436,15 @@ impl PointSolver {
     ) -> Result<CycleRecord, PointError> {
         let top = self.mg.levels.len() - 1;
         let mut rec = self.mg.measure(top, lub, &self.ph);
+        let cap = self.cfg.point.load_step.then_some(LOAD_STEP_CAP);
         for _ in 0..max {
-            if self.is_converged(&rec) || !rec.residual.is_finite() {
+            if self.is_converged(&rec) {
                 break;
             }
-            self.mg.v_cycle(top, lub, &self.ph);
-            let step = if self.cfg.point.load_step {
-                self.mg.balance_load(top, &self.ph, LOAD_STEP_CAP)
-            } else {
-                0.0
+            rec = match self.mg.guarded_cycle(top, lub, &self.ph, rec.residual, cap) {
+                Ok(r) => r,
+                Err(r) => return Err(self.refused(&r)),
             };
-            rec = self.mg.record(top, lub, &self.ph, step);
             self.cycles += 1;
         }
         if self.is_converged(&rec) {
@@ -356,6 +452,99 @@ impl PointSolver {
         } else {
             Err(self.not_converged(&rec, dt))
         }
+    }
+
+    /// The continuation in load for `c`, whose direct solve failed with `direct`: the
+    /// lightest of F/2, F/4 … F/64 that converges directly, then steps up to F, each stage
+    /// warm-started from the last (`warm_stage`), a failed step retried with its ratio's
+    /// square root. Leaves the isothermal solution of `c` converged.
+    fn continuation(
+        &mut self,
+        c: &PointContact,
+        lub: &Lubricant,
+        direct: PointError,
+    ) -> Result<(), PointError> {
+        let mut frac = 1.0;
+        loop {
+            frac *= 0.5;
+            if frac < MIN_LOAD_FRACTION {
+                return Err(self.continuation_failed("no lighter contact converged", 0.0, direct));
+            }
+            self.set_stage(frac);
+            let light = PointContact {
+                load_n: frac * c.load_n,
+                ..*c
+            };
+            if self.solve_isothermal(&light, lub).is_ok() {
+                break;
+            }
+        }
+        self.load_fraction_start = frac;
+        self.keep_warm();
+        let mut ratio = FIRST_LOAD_RATIO;
+        while frac < 1.0 {
+            let next = (frac * ratio).min(1.0);
+            let stage = PointContact {
+                load_n: next * c.load_n,
+                ..*c
+            };
+            self.set_stage(next);
+            self.continuation_steps += 1;
+            if self.warm_stage(&stage, lub).is_ok() {
+                frac = next;
+                self.keep_warm();
+                continue;
+            }
+            ratio = ratio.sqrt();
+            if ratio < MIN_LOAD_RATIO {
+                return Err(self.continuation_failed("a load step failed", frac, direct));
+            }
+        }
+        Ok(())
+    }
+
+    fn continuation_failed(&self, reason: &'static str, frac: f64, e: PointError) -> PointError {
+        PointError::ContinuationFailed {
+            reason,
+            load_fraction: frac,
+            start_fraction: self.load_fraction_start,
+            steps: self.continuation_steps,
+            load_n: self.contact.load_n,
+            direct: e.to_string(),
+        }
+    }
+
+    /// Keep the finest pressures, scales and central film of the converged stage.
+    fn keep_warm(&mut self) {
+        let lv = self.mg.finest();
+        self.p_warm.copy_from_slice(&lv.p);
+        self.ph_warm = self.ph;
+        self.h_c_warm = central_value(lv, &self.ph, &lv.h);
+    }
+
+    /// One continuation stage: the scales of `c`, the kept pressures (in Hertz units)
+    /// interpolated onto its grid and scaled to its load, H00 placing the central film where
+    /// the kept one was relative to the reference film, then guarded V-cycles.
+    fn warm_stage(&mut self, c: &PointContact, lub: &Lubricant) -> Result<(), PointError> {
+        self.prepare(c, lub)?;
+        let (ph, old) = (self.ph, self.ph_warm);
+        for lv in &mut self.mg.levels {
+            lv.g = ph.load;
+            lv.f.fill(0.0);
+        }
+        let lv = self.mg.finest_mut();
+        resample(&self.p_warm, &old, &mut lv.p, &ph, lv.nx, lv.ny);
+        let s = lv.g / lv.load().max(f64::MIN_POSITIVE);
+        if s.is_finite() {
+            lv.p.iter_mut().for_each(|v| *v *= s);
+        }
+        lv.h00 = 0.0;
+        lv.film(&ph);
+        let target = self.h_c_warm / old.h_ref * ph.h_ref;
+        lv.h00 = target - central_value(lv, &ph, &lv.h);
+        self.mg.clear_window();
+        self.converge(lub, self.cfg.point.max_cycles, 0.0)?;
+        Ok(())
     }
 
     pub(super) fn is_converged(&self, rec: &CycleRecord) -> bool {
@@ -413,8 +602,15 @@ impl PointSolver {
             self.station_residual_k = self
                 .station_residual_k
                 .max(self.thermal.worst_station_residual_k());
-            for (a, b) in t.iter().zip(&self.outer.entry()[off..off + nx * nz]) {
-                change = change.max((a - b).abs());
+            for (k, (a, b)) in t
+                .iter()
+                .zip(&self.outer.entry()[off..off + nx * nz])
+                .enumerate()
+            {
+                if (a - b).abs() > change {
+                    change = (a - b).abs();
+                    self.change_at = [k / nz, j, k % nz];
+                }
             }
         }
         change
@@ -549,6 +745,11 @@ impl PointSolver {
             residual_load: rec.load_residual,
             residual_t_k: dt,
             converged: true,
+            continuation_steps: self.continuation_steps,
+            load_fraction_start: self.load_fraction_start,
+            refused_cycles: self.mg.refused,
+            dropped_levels: self.dropped_levels,
+            relaxation: self.mg.relax_scale,
             domain_semi_axes: [ph.x0, ph.x0 + ph.lx, -ph.y0],
             nodes: [nx, ny, nz],
             levels: self.mg.active_levels(),
@@ -606,6 +807,98 @@ impl PointSolver {
             t_film_k: (0..n).map(film).collect(),
         }
     }
+}
+
+/// `src` (pressures on the grid of `old`, nx × ny) interpolated bilinearly at the nodes of
+/// the same-sized grid of `new` into `dst` (in the same Hertz units; zero outside `old`'s
+/// domain and on the boundary).
+fn resample(src: &[f64], old: &Physics, dst: &mut [f64], new: &Physics, nx: usize, ny: usize) {
+    let (ohx, ohy) = (old.lx / (nx - 1) as f64, old.ly / (ny - 1) as f64);
+    let (nhx, nhy) = (new.lx / (nx - 1) as f64, new.ly / (ny - 1) as f64);
+    for j in 0..ny {
+        let sy = (new.y0 + j as f64 * nhy - old.y0) / ohy;
+        for i in 0..nx {
+            let sx = (new.x0 + i as f64 * nhx - old.x0) / ohx;
+            let edge = i == 0 || j == 0 || i + 1 == nx || j + 1 == ny;
+            let inside = sx >= 0.0 && sy >= 0.0 && sx <= (nx - 1) as f64 && sy <= (ny - 1) as f64;
+            dst[j * nx + i] = if edge || !inside {
+                0.0
+            } else {
+                bilinear(src, nx, ny, sx, sy)
+            };
+        }
+    }
+}
+
+/// `v` (nx × ny) at the fractional node position (sx, sy), inside the grid.
+fn bilinear(v: &[f64], nx: usize, ny: usize, sx: f64, sy: f64) -> f64 {
+    let (i, j) = ((sx as usize).min(nx - 2), (sy as usize).min(ny - 2));
+    let (fx, fy) = (sx - i as f64, sy - j as f64);
+    let c = j * nx + i;
+    (1.0 - fy) * ((1.0 - fx) * v[c] + fx * v[c + 1])
+        + fy * ((1.0 - fx) * v[c + nx] + fx * v[c + nx + 1])
+}
+
+/// Placeholder scales before the first contact.
+fn blank_physics() -> Physics {
+    Physics {
+        a: 1.0,
+        p_h: 1.0,
+        hs: 1.0,
+        u1: 0.0,
+        u2: 0.0,
+        u_e: 1.0,
+        qs: 1.0,
+        c_d: 1.0,
+        lambda: 1.0,
+        h_ref: 1.0,
+        load: 1.0,
+        law: Law::Newtonian,
+        thermal: false,
+        x0: 0.0,
+        y0: 0.0,
+        lx: 1.0,
+        ly: 1.0,
+    }
+}
+
+/// Whether the continuation may reach a contact whose direct solve failed with `e`: a
+/// numerical failure of the isothermal cycles.
+fn continuable(e: &PointError) -> bool {
+    matches!(
+        e,
+        PointError::NotConverged { .. } | PointError::CyclesRefused { .. }
+    )
+}
+
+/// Refuse up front what the solver is not made for: Hertz pressures above
+/// [`MAX_HERTZ_PA`] (the Roelands/Barus viscosity there exceeds 1e12–1e20 Pa s: the oil is a
+/// glassy solid, outside the Reynolds equation's Newtonian or Eyring flow) and Moes loads above
+/// [`MAX_MOES_M`] (the film falls below 1e-3 of the Hertz deformation; its pressure spike and
+/// exit constriction are narrower than any grid the solver offers can resolve).
+fn check_range(c: &PointContact, lub: &Lubricant) -> Result<(), PointError> {
+    let e = lub.e_reduced_pa;
+    let p_h = hertz_point(c.load_n, c.rx_m, c.ry_m, e).p_h_pa;
+    if p_h > MAX_HERTZ_PA {
+        return Err(PointError::OutOfRange {
+            quantity: "p_hertz_pa",
+            value: p_h,
+            limit: MAX_HERTZ_PA,
+            reason: "the oil's viscosity at this pressure makes it a glassy solid, outside \
+                     the Reynolds equation's flow laws",
+        });
+    }
+    let m = point_groups(c.load_n, c.rx_m, c.u_e, lub.eta0_pa_s, lub.alpha_star(), e).m;
+    if m > MAX_MOES_M {
+        return Err(PointError::OutOfRange {
+            quantity: "moes_m",
+            value: m,
+            limit: MAX_MOES_M,
+            reason: "the film is too thin against the deformation for the grid to resolve its \
+                     pressure spike and exit constriction",
+        });
+    }
+    Ok(())
 }
 
 /// The surfaces and the shear law of the contact as the energy sweep takes them.

@@ -1,0 +1,218 @@
+//! The point-contact solver's robustness (issue 34, docs/tehl-point.md "Robustness"): the
+//! issue's failing contacts converge on 65 and 129 nodes, seeded random contacts over the
+//! study's range converge (a few in the fast tier, 200 and 40 on the finer grids in the slow
+//! tier), contacts beyond 3.5 GPa or M = 5000 are refused up front with the reason.
+
+use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
+use gearsweep::tehl::film::closed_form::hertz_point;
+use gearsweep::tehl::reference::{hamrock_dowson, point_groups};
+use gearsweep::tehl::{Lubricant, PointContact, PointError, PointSolver, Temperature};
+
+fn lubricant() -> Lubricant {
+    Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default())
+}
+
+fn solver(nodes: usize) -> PointSolver {
+    let mut cfg = TehlConfig::default();
+    cfg.point.nodes = nodes;
+    PointSolver::new(&cfg)
+}
+
+fn contact(load_n: f64, r_mm: f64, u_e: f64, u_s: f64) -> PointContact {
+    PointContact {
+        load_n,
+        rx_m: r_mm * 1e-3,
+        ry_m: r_mm * 1e-3,
+        u_e,
+        u_s,
+    }
+}
+
+/// Moes M of `c` with `lub`.
+fn moes_m(c: &PointContact, lub: &Lubricant) -> f64 {
+    let e = lub.e_reduced_pa;
+    point_groups(c.load_n, c.rx_m, c.u_e, lub.eta0_pa_s, lub.alpha_star(), e).m
+}
+
+/// Solve `c`; panics with the error and the contact when it fails.
+fn solve(s: &mut PointSolver, c: &PointContact, t: Temperature) -> gearsweep::tehl::PointSolution {
+    match s.solve(c, &lubricant(), t) {
+        Ok(f) => f,
+        Err(e) => panic!("{c:?} {t:?}: {e}"),
+    }
+}
+
+/// The issue's isothermal contacts (NaN from the full-multigrid start at 65 and 129 nodes,
+/// the 150-cycle stall at R = 10 mm, the failure at F = 1000 N) converge at 65 and 129 nodes,
+/// and on 129 nodes h_c is within Hamrock–Dowson's band (all are inside its fitted range,
+/// M 69–456, k = 1).
+#[test]
+fn the_issues_isothermal_contacts_converge() {
+    let lub = lubricant();
+    let cases = [
+        contact(300.0, 20.0, 5.0, 0.0),
+        contact(1000.0, 20.0, 2.0, 0.0),
+        contact(300.0, 10.0, 2.0, 0.0),
+        contact(300.0, 20.0, 2.0, 0.0),
+    ];
+    for nodes in [65, 129] {
+        let mut s = solver(nodes);
+        for c in &cases {
+            let f = solve(&mut s, c, Temperature::Isothermal);
+            assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
+            let gr = point_groups(
+                c.load_n,
+                c.rx_m,
+                c.u_e,
+                lub.eta0_pa_s,
+                lub.alpha_star(),
+                lub.e_reduced_pa,
+            );
+            let (_, hd_c) = hamrock_dowson(&gr, c.rx_m, c.ry_m);
+            println!(
+                "{nodes}: F {} R {} u_e {}: M {:.0}, h_c {:.4} um ({:+.3} vs HD), {} cycles, \
+                 {} refused, {} dropped, continuation {}",
+                c.load_n,
+                c.rx_m,
+                c.u_e,
+                gr.m,
+                f.h_c_m * 1e6,
+                hd_c.rel_err(f.h_c_m),
+                f.cycles,
+                f.refused_cycles,
+                f.dropped_levels,
+                f.continuation_steps
+            );
+            if nodes == 129 {
+                assert!(hd_c.holds(f.h_c_m), "{:+.3}", hd_c.rel_err(f.h_c_m));
+            }
+        }
+    }
+}
+
+/// The issue's thermal sliding contact (F 300 N, R 20 mm, u_e 5 m/s, u_s 2 m/s) converges at
+/// 65 and 129 nodes; the two h_c differ by the 65-node grid's discretisation error, which the
+/// isothermal film of the same contact shows alike (docs/tehl-point.md: 65 → 129 nodes moves
+/// h_c by 10–17 % at M ≈ 70, 129 → 257 by 3–4 %).
+#[test]
+fn the_issues_thermal_sliding_contact_converges() {
+    let c = contact(300.0, 20.0, 5.0, 2.0);
+    let (mut t, mut i) = ([0.0; 2], [0.0; 2]);
+    for (k, nodes) in [65, 129].into_iter().enumerate() {
+        let mut s = solver(nodes);
+        t[k] = solve(&mut s, &c, Temperature::Thermal).h_c_m;
+        i[k] = solve(&mut s, &c, Temperature::Isothermal).h_c_m;
+    }
+    let (dt, di) = (t[1] / t[0] - 1.0, i[1] / i[0] - 1.0);
+    println!("thermal 65 → 129: {dt:+.3}, isothermal {di:+.3}");
+    assert!(dt > 0.0 && di > 0.0 && (dt - di).abs() < 0.05, "{dt} {di}");
+}
+
+/// A fixed-seed generator (SplitMix64) for the random contacts.
+struct Draws(u64);
+
+impl Draws {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + self.uniform() * (hi / lo).ln()).exp()
+    }
+
+    /// A contact of the issue's range: F 50–3000 N, R_x 5–50 mm, R_y/R_x 1–8, u_e
+    /// 0.5–20 m/s (log-uniform but the ratio), SRR 0–1.
+    fn contact(&mut self) -> PointContact {
+        let load_n = self.log_uniform(50.0, 3000.0);
+        let rx_m = self.log_uniform(5e-3, 50e-3);
+        let ry_m = rx_m * (1.0 + 7.0 * self.uniform());
+        let u_e = self.log_uniform(0.5, 20.0);
+        let u_s = self.uniform() * u_e;
+        PointContact {
+            load_n,
+            rx_m,
+            ry_m,
+            u_e,
+            u_s,
+        }
+    }
+}
+
+/// `count` seeded draws on `nodes` nodes, isothermal (`thermal` false) or every other one
+/// thermal: each must converge or, above 3.5 GPa or M = 5000, be refused up front; returns
+/// the failures (printed).
+fn draws(seed: u64, count: usize, nodes: usize, thermal: bool) -> Vec<String> {
+    let lub = lubricant();
+    let mut s = solver(nodes);
+    let mut g = Draws(seed);
+    let mut failed = Vec::new();
+    for k in 0..count {
+        let c = g.contact();
+        let t = Temperature::from_thermal(thermal && k % 2 == 1);
+        let p_h = hertz_point(c.load_n, c.rx_m, c.ry_m, lub.e_reduced_pa).p_h_pa;
+        let m = moes_m(&c, &lub);
+        match s.solve(&c, &lub, t) {
+            Ok(f) => {
+                assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
+            }
+            Err(PointError::OutOfRange { .. }) if p_h > 3.5e9 || m > 5000.0 => {}
+            Err(e) => failed.push(format!(
+                "draw {k} {c:?} {t:?} (p_H {p_h:.3e} Pa, M {m:.0}): {e}"
+            )),
+        }
+    }
+    failed.iter().for_each(|f| println!("{f}"));
+    failed
+}
+
+/// Four isothermal draws on the default grid (seeded; the fast tier's sample).
+#[test]
+fn seeded_isothermal_draws_converge() {
+    assert!(draws(34, 4, 129, false).is_empty());
+}
+
+/// 200 draws on the default grid, half of them thermal.
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn two_hundred_draws_converge_on_the_default_grid() {
+    assert!(draws(1, 200, 129, true).is_empty());
+}
+
+/// 40 isothermal draws on 257 and on 513 nodes.
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn forty_draws_converge_on_the_fine_grids() {
+    for nodes in [257, 513] {
+        assert!(draws(2, 40, nodes, false).is_empty());
+    }
+}
+
+/// Beyond 3.5 GPa or M = 5000 the solve is refused before any work, naming the quantity and
+/// the physical reason.
+#[test]
+fn out_of_range_contacts_are_refused_up_front() {
+    let lub = lubricant();
+    let mut s = solver(65);
+    let heavy = contact(3000.0, 5.0, 2.0, 0.0);
+    let slow = contact(300.0, 10.0, 0.04, 0.0);
+    for (c, quantity) in [(heavy, "p_hertz_pa"), (slow, "moes_m")] {
+        match s.solve(&c, &lub, Temperature::Isothermal) {
+            Err(PointError::OutOfRange {
+                quantity: q,
+                value,
+                limit,
+                reason,
+            }) => {
+                assert_eq!(q, quantity);
+                assert!(value > limit && !reason.is_empty());
+            }
+            other => panic!("{c:?}: {other:?}"),
+        }
+        assert!(s.history().is_empty());
+    }
+    assert!(moes_m(&slow, &lub) > 5000.0);
+}
