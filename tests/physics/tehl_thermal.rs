@@ -266,6 +266,52 @@ fn the_cold_solve_at_50_m_per_s_converges_directly_near_the_81_layer_film() {
     assert!(f.heat.imbalance().abs() < 1e-3, "{:?}", f.heat);
 }
 
+/// The seed pair at 9448.6 r/min, 6000 N m, s = 17.957 mm on the path (w′ 632.3 N/mm,
+/// R 36.370 mm, u_e 50.223, u_s 4.841 m/s) on 41 layers. One energy station (x/a ≈ 0.23, its
+/// shear band at ζ ≈ 0.83) ended its Newton iteration at a stationary point of its merit that
+/// is not a root, from its own last temperatures and from its upstream neighbour's, and the
+/// field settled around it: "a station without a root", every fallback too. The station has a
+/// root; once the field settles so, the stations retry from their temperatures cooled halfway
+/// to T0 (`film/station.rs`, docs/tehl-line.md "A station at a stationary point of its
+/// merit"). Now the direct solve converges, its heat budget closed, near the 81-layer film
+/// (measured: ΔT_flash +0.28 K, h_c +0.002 %, k_oil −0.07 %).
+#[test]
+fn a_station_stuck_off_its_root_is_retried_cooled_and_the_film_converges() {
+    let lub = lubricant();
+    let c = LineContact {
+        load_n_per_m: 632.3e3,
+        radius_m: 36.370e-3,
+        u_e: 50.223,
+        u_s: 4.841,
+    };
+    let f = LineSolver::new(&TehlConfig::default())
+        .solve(&c, &lub, Temperature::Thermal)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((f.nodes[1], f.continuation_steps), (41, 0), "{f:?}");
+    assert!(f.heat.imbalance().abs() < 1e-3, "{:?}", f.heat);
+    // (81 layers directly do not settle in 200 updates; the coarse grid reaches them)
+    let fine = TehlConfig {
+        film_layers: 81,
+        fallback_film_layers: 0,
+        ..TehlConfig::default()
+    };
+    let r = LineSolver::new(&fine)
+        .solve(&c, &lub, Temperature::Thermal)
+        .unwrap_or_else(|e| panic!("81 layers: {e}"));
+    assert!(
+        (f.dt_flash_k - r.dt_flash_k).abs() < 0.5,
+        "ΔT_flash {} K vs {} K (81 layers)",
+        f.dt_flash_k,
+        r.dt_flash_k
+    );
+    for (what, a, b) in [
+        ("h_c", f.h_c_m, r.h_c_m),
+        ("k_oil", f.k_oil_secant_n_per_m2, r.k_oil_secant_n_per_m2),
+    ] {
+        assert!((a / b - 1.0).abs() < 5e-3, "{what}: {a} vs {b} (81 layers)");
+    }
+}
+
 /// A thermal warm start keeps its temperatures: solved again warm, a converged 30 m/s
 /// contact (41 layers) needs a single temperature update and the same film. (Before issue 24
 /// the warm start converged the isothermal film first, whose pressures threw the warm

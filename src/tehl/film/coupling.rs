@@ -42,7 +42,12 @@
 //!   warm-started from s = 1.6 mm: a station left at 7.5 K while the field settled to 8e-4 K,
 //!   its flash temperature 1.7 K above the cold-started solution, heat budget off by 0.96 %;
 //!   a solved station is left below 1e-6 K), and so is one whose heat budget is off by more
-//!   than [`HEAT_BUDGET_TOLERANCE`];
+//!   than [`HEAT_BUDGET_TOLERANCE`]. Before that verdict, once per iteration, the settled field
+//!   is swept again with the stations' cooled retry on
+//!   ([`CoupledFilm::cooled_station_retry`], `station.rs`) and the station's move to its root
+//!   taken as a plain step (the acceleration's history dropped: Anderson read the jump as
+//!   a steep linear map and cancelled it, measured); the iteration then goes on with the retry
+//!   until it converges or fails as any other;
 //! - anything else that does not settle — G(T) over the limit after a non-monotone history,
 //!   no new smallest temperature change for `thermal_stall_updates` updates (or the
 //!   smallest change not halved over that many updates), or more than the update budget
@@ -176,6 +181,13 @@ pub(in crate::tehl) trait CoupledFilm {
     /// The largest residual a station of the last sweep was left at, K.
     fn worst_station_residual_k(&self) -> f64;
 
+    /// Let the stations of the energy sweep that no start finds a root from also retry from
+    /// a cooled one (`on`; `station.rs`), or not; whether the sweep has that retry (the
+    /// default: no).
+    fn cooled_station_retry(&mut self, _on: bool) -> bool {
+        false
+    }
+
     /// Keep the current pressures as those of the best field.
     fn save_pressures(&mut self);
 
@@ -302,9 +314,24 @@ pub(in crate::tehl) fn iterate<F: CoupledFilm>(
     film: &mut F,
     lub: &Lubricant,
     prm: &CouplingParams,
+    pressures_ok: bool,
+) -> Result<F::Solution, F::Error> {
+    film.cooled_station_retry(false);
+    let outcome = iterate_from(film, lub, prm, pressures_ok);
+    film.cooled_station_retry(false);
+    outcome
+}
+
+/// [`iterate`] with the stations' cooled retry off until the field settles with a station
+/// left without a root (module doc).
+fn iterate_from<F: CoupledFilm>(
+    film: &mut F,
+    lub: &Lubricant,
+    prm: &CouplingParams,
     mut pressures_ok: bool,
 ) -> Result<F::Solution, F::Error> {
     film.parts().0.anderson.reset();
+    let mut cooled = false;
     let mut hist = History::new();
     let mut beta = prm.relaxation;
     loop {
@@ -325,7 +352,21 @@ pub(in crate::tehl) fn iterate<F: CoupledFilm>(
             film.trace(hist.updates, change, hottest);
         }
         if change < prm.tolerance_t_k && pressures_ok {
-            return converged(film, lub, prm, &hist.progress(change, hottest));
+            let rootless = film.worst_station_residual_k() > prm.tolerance_t_k;
+            if cooled || !rootless || !film.cooled_station_retry(true) {
+                return converged(film, lub, prm, &hist.progress(change, hottest));
+            }
+            // settled with a station left without a root: the field swept once more with the
+            // cooled retry, and the station's move to its root a plain step
+            cooled = true;
+            if trace_enabled() {
+                eprintln!(
+                    "update {}: settled, a station without a root: the cooled retry on",
+                    hist.updates
+                );
+            }
+            film.parts().0.anderson.reset();
+            continue;
         }
         let e = match check_progress(film, prm, &mut hist, change, hottest)? {
             Verdict::Continue => match next_update(film, lub, prm, beta, change) {

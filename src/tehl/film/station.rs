@@ -30,6 +30,24 @@
 //! retry 24 updates, the same solution. Near x/a ≈ 0.1 at 30 m/s the step of the Woodbury
 //! solve (which differs from the dense LU's in round-off only) left a station in a local
 //! minimum of its merit; the retry recovers it there too.
+//!
+//! When the outer iteration has settled with a station still above its tolerance (`coupling.rs`
+//! turns it on, [`Station::set_cooled_retry`]), such a station is solved a third time, from its
+//! own last temperatures with their rise over T0 halved ([`COOLED_START`]), the best of the
+//! three kept. Measured (the seed pair at 9448.6 r/min, 6000 N m, s = 17.957 mm: 632.3 N/mm,
+//! R 36.37 mm, u_e 50.2 m/s, SR 0.1, 41 layers): the station at x/a ≈ 0.23 (p 1.13 GPa) stopped
+//! at a stationary point of its merit that is no root, residual 3.7e-2 K. There its row-scaled
+//! Jacobian is singular (smallest singular value 2e-11, the next 7.9e-2, the largest 2.1) and
+//! the residual lies along the left null vector, so the merit's gradient vanishes: Newton
+//! steps of 6e6–9e8 K, no line-search step, Levenberg–Marquardt steps that lower the merit in
+//! its fifth digit only. The shear band near surface 2 (ζ ≈ 0.83, 6e14 W/m³) is two to three
+//! layers thick, and that point has its peak on one layer where the root, 14.8 K away, has it
+//! across two: a fold of the discrete station, not of the energy balance (on 61 and 81
+//! layers no station is left so). Newton reaches that root from its temperatures cooled to
+//! 0.4–0.7 of their rise (residual below 4e-9 K), not from 0–0.25 nor from 0.8 and above, nor
+//! from shifts of ±10–60 K. Only once the field settles: with the third start in every sweep
+//! a contact of the neighbouring chain table (6000 N m, 10 000 r/min, s = 10.9 mm, warm-started
+//! from its neighbour) stalled at 0.15 K, which converges without it.
 
 use super::flow::SweepInput;
 use super::lubricant::Lubricant;
@@ -53,6 +71,19 @@ const STATION_TOL_K: f64 = 1e-7;
 /// is solved once more from its upstream neighbour's
 /// temperatures (solved stations are left below 1e-6 K).
 const STATION_RETRY_K: f64 = 1e-4;
+
+/// The rise over T0 a cooled retry starts from, as a fraction of the station's own last
+/// temperatures' (module doc).
+const COOLED_START: f64 = 0.5;
+
+/// Where a station's retry starts (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RetryStart {
+    /// The upstream neighbour's temperatures.
+    Upstream,
+    /// The station's own last temperatures, their rise over T0 scaled by [`COOLED_START`].
+    Cooled,
+}
 
 /// Lowest iterate temperature, as a fraction of the way from T∞ to T0 (the converged
 /// discrete field never falls below T0; a mid-iteration Jaeger history can ask for less).
@@ -83,6 +114,9 @@ pub(super) struct Station {
     theta_keep: Vec<f64>,
     /// The pressure gradient that carries the station's Poiseuille flux, Pa/m.
     g: f64,
+    /// Whether a station left without a root also retries from the cooled start
+    /// ([`Station::set_cooled_retry`]).
+    cooled_retry: bool,
     system: StationSystem,
     solver: StepSolver,
 }
@@ -97,9 +131,16 @@ impl Station {
             theta_save: z(layers),
             theta_keep: z(layers),
             g: 0.0,
+            cooled_retry: false,
             system: StationSystem::new(layers),
             solver: StepSolver::new(layers),
         }
+    }
+
+    /// Whether a station left without a root by its first two starts is solved once more
+    /// from its own last temperatures cooled halfway to T0 (module doc; off by default).
+    pub fn set_cooled_retry(&mut self, on: bool) {
+        self.cooled_retry = on;
     }
 
     /// The layer temperatures of the last solve, K.
@@ -138,15 +179,20 @@ impl Station {
             self.theta[k] = t[i * nz + k].max(floor);
         }
         let (mut merit, mut fresh) = self.station_newton(lub, inp, i, &c, floor);
-        if merit.sqrt() > STATION_RETRY_K && i > 1 {
-            // no root from the station's own last temperatures: once more from its upstream
-            // neighbour's, the better of the two kept
+        for start in [RetryStart::Upstream, RetryStart::Cooled] {
+            let skip = match start {
+                RetryStart::Upstream => i <= 1,
+                RetryStart::Cooled => !self.cooled_retry,
+            };
+            if skip || merit.sqrt() <= STATION_RETRY_K {
+                continue;
+            }
+            // no root from the station's own last temperatures: once more from another start,
+            // the better end kept
             self.theta_keep.copy_from_slice(&self.theta);
             let g_keep = self.g;
+            self.set_retry_start(start, t, i, lub.t0_k, floor);
             self.g = inp.g_pa_per_m[i];
-            for k in 0..nz {
-                self.theta[k] = t[(i - 1) * nz + k].max(floor);
-            }
             let (retry, retry_fresh) = self.station_newton(lub, inp, i, &c, floor);
             if retry >= merit {
                 self.theta.copy_from_slice(&self.theta_keep);
@@ -162,6 +208,20 @@ impl Station {
             merit = self.station_residual(lub, inp, i, &c);
         }
         merit.sqrt()
+    }
+
+    /// The start of a retry into `theta`: station i's upstream neighbour's temperatures
+    /// (`t`, `[node * layers + layer]`), or its own cooled to [`COOLED_START`] of their rise
+    /// over `t0`; floored at `floor`.
+    fn set_retry_start(&mut self, start: RetryStart, t: &[f64], i: usize, t0: f64, floor: f64) {
+        let nz = self.layers;
+        for (k, th) in self.theta.iter_mut().enumerate() {
+            *th = match start {
+                RetryStart::Upstream => t[(i - 1) * nz + k],
+                RetryStart::Cooled => t0 + COOLED_START * (t[i * nz + k] - t0),
+            }
+            .max(floor);
+        }
     }
 
     /// Newton's method on the station from `theta` (and `g`): line search on the merit, a

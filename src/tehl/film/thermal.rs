@@ -208,6 +208,12 @@ impl Thermal {
         self.worst_station_k
     }
 
+    /// Whether the sweeps' stations left without a root also retry from a cooled start
+    /// (`station.rs`; off by default, the outer iteration turns it on, `coupling.rs`).
+    pub fn set_cooled_retry(&mut self, on: bool) {
+        self.station.set_cooled_retry(on);
+    }
+
     /// The station (node) the last sweep left at [`Thermal::worst_station_residual_k`].
     pub fn worst_station_node(&self) -> usize {
         self.worst_station_node

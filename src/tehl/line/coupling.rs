@@ -2,7 +2,8 @@
 //! as a [`CoupledFilm`] of `film/coupling.rs` — G(T) one energy sweep over the grid at the node
 //! fields of the current pressures, the pressures re-converged by Newton after each update
 //! (an update they cannot follow is halved, up to three times), the best field's pressures
-//! and gap kept for a restart, the `TEHL_TRACE` line.
+//! and gap kept for a restart, the stations' cooled retry of the energy sweep
+//! (`film/station.rs`), the `TEHL_TRACE` line.
 
 use super::solver::{LineSolution, LineSolver, NewtonProgress};
 use super::LineError;
@@ -90,6 +91,11 @@ impl CoupledFilm for LineSolver {
 
     fn worst_station_residual_k(&self) -> f64 {
         self.heat.thermal.worst_station_residual_k()
+    }
+
+    fn cooled_station_retry(&mut self, on: bool) -> bool {
+        self.heat.thermal.set_cooled_retry(on);
+        true
     }
 
     fn save_pressures(&mut self) {
