@@ -105,7 +105,7 @@ pub fn coefficients_at_omega(
 /// next job when it is free: the longest first, so that no long job starts last and runs
 /// alone — measured, `scripts/chain-over-omega.sh` in input order ended on the two fastest
 /// thermal chains side by side); the results in the order of `jobs`.
-fn longest_first<J: Sync, R: Send>(
+pub(super) fn longest_first<J: Sync, R: Send>(
     jobs: &[J],
     cost: impl Fn(&J) -> f64,
     f: impl Fn(&J) -> R + Sync,
@@ -159,12 +159,12 @@ impl SpeedCoefficients {
     /// them an error, never an extrapolation.
     pub fn at_omega(&self, omega: f64) -> Result<Coefficients, CoefficientsError> {
         let rpm = rpm_at(omega, self.omega_n, self.z1);
-        // Chebyshev–Lobatto nodes: the ends of the range are nodes
-        let (lo, hi) = (self.rpm.nodes[0], self.rpm.nodes[self.rpm.nodes.len() - 1]);
-        let slack = 1e-9 * hi.abs().max(1.0);
-        if !(rpm >= lo - slack && rpm <= hi + slack) {
-            return Err(CoefficientsError::OutsideTable { omega, rpm, lo, hi });
-        }
+        within_nodes(&self.rpm, rpm).map_err(|(lo, hi)| CoefficientsError::OutsideTable {
+            omega,
+            rpm,
+            lo,
+            hi,
+        })?;
         Ok(self.at_rpm(rpm))
     }
 
@@ -180,16 +180,39 @@ impl SpeedCoefficients {
     }
 
     fn series(&self, rpm: f64, get: fn(&Coefficients) -> &FourierSeries) -> FourierSeries {
-        let interp = |f: &dyn Fn(&FourierSeries) -> f64| {
-            let v: Vec<f64> = self.nodes.iter().map(|c| f(get(c))).collect();
-            self.rpm.eval(&v, rpm)
-        };
-        let order = get(&self.nodes[0]).order();
-        FourierSeries {
-            a0: interp(&|s| s.a0),
-            a: (0..order).map(|k| interp(&|s| s.a[k])).collect(),
-            b: (0..order).map(|k| interp(&|s| s.b[k])).collect(),
-        }
+        series_at(&self.nodes, get, &|v| self.rpm.eval(v, rpm))
+    }
+}
+
+/// One harmonic series of a table of coefficients, each coefficient interpolated by `interp`
+/// from its values at the table's nodes (in `nodes`' order): the one rule both the table in
+/// speed and the one over speed × torque ([`super::torque::OperatingTable`]) use.
+pub(super) fn series_at(
+    nodes: &[Coefficients],
+    get: fn(&Coefficients) -> &FourierSeries,
+    interp: &dyn Fn(&[f64]) -> f64,
+) -> FourierSeries {
+    let at = |f: &dyn Fn(&FourierSeries) -> f64| {
+        let v: Vec<f64> = nodes.iter().map(|c| f(get(c))).collect();
+        interp(&v)
+    };
+    let order = get(&nodes[0]).order();
+    FourierSeries {
+        a0: at(&|s| s.a0),
+        a: (0..order).map(|k| at(&|s| s.a[k])).collect(),
+        b: (0..order).map(|k| at(&|s| s.b[k])).collect(),
+    }
+}
+
+/// Ok when `x` lies within the nodes of `c` (to round-off: Chebyshev–Lobatto nodes have the
+/// range's ends as nodes), else Err with their range. A table is never extrapolated.
+pub(super) fn within_nodes(c: &Chebyshev, x: f64) -> Result<(), (f64, f64)> {
+    let (lo, hi) = (c.nodes[0], c.nodes[c.nodes.len() - 1]);
+    let slack = 1e-9 * hi.abs().max(1.0);
+    if x >= lo - slack && x <= hi + slack {
+        Ok(())
+    } else {
+        Err((lo, hi))
     }
 }
 

@@ -10,11 +10,10 @@
 
 use super::cache::chain_cached;
 use super::coefficients::{Coefficients, CoefficientsError};
-use super::speed::rpm_at;
+use super::speed::{longest_first, rpm_at, series_at, within_nodes};
 use crate::config::{DynamicsConfig, SweepFile};
 use crate::fourier::FourierSeries;
 use crate::quadrature::Chebyshev;
-use rayon::prelude::*;
 use std::borrow::Cow;
 use std::path::Path;
 use std::sync::Arc;
@@ -70,10 +69,14 @@ impl OperatingTable {
             .iter()
             .flat_map(|&n| torques.iter().map(move |&t| (n, t)))
             .collect();
-        let nodes = jobs
-            .par_iter()
-            .map(|&(n, t)| node(sweep, cache_dir, n, t))
-            .collect::<Result<Vec<_>, _>>()?;
+        // independent chains: in parallel, the costliest (fastest, heaviest) first
+        let nodes = longest_first(
+            &jobs,
+            |&(n, t)| n * t,
+            |&(n, t)| node(sweep, cache_dir, n, t),
+        )
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
         Ok(OperatingTable {
             rpm,
             torque,
@@ -97,7 +100,7 @@ impl OperatingTable {
     pub fn at(&self, omega: f64, torque: f64) -> Result<Coefficients, CoefficientsError> {
         let rpm = rpm_at(omega, self.omega_n, self.z1);
         if let Some(c) = &self.rpm {
-            inside(c, rpm).map_err(|(lo, hi)| CoefficientsError::OutsideTable {
+            within_nodes(c, rpm).map_err(|(lo, hi)| CoefficientsError::OutsideTable {
                 omega,
                 rpm,
                 lo,
@@ -105,7 +108,7 @@ impl OperatingTable {
             })?;
         }
         match &self.torque {
-            Some(c) => inside(c, torque)
+            Some(c) => within_nodes(c, torque)
                 .map_err(|(lo, hi)| CoefficientsError::OutsideTorqueTable { torque, lo, hi })?,
             None if torque != self.base_torque => {
                 return Err(CoefficientsError::OutsideTorqueTable {
@@ -137,36 +140,16 @@ impl OperatingTable {
         get: fn(&Coefficients) -> &FourierSeries,
     ) -> FourierSeries {
         let per_speed = self.torque.as_ref().map_or(1, |c| c.nodes.len());
-        let interp = |f: &dyn Fn(&FourierSeries) -> f64| {
-            let along_torque: Vec<f64> = self
-                .nodes
+        let tensor = |v: &[f64]| {
+            let along_torque: Vec<f64> = v
                 .chunks(per_speed)
-                .map(|row| {
-                    let v: Vec<f64> = row.iter().map(|c| f(get(c))).collect();
-                    self.torque.as_ref().map_or(v[0], |c| c.eval(&v, torque))
-                })
+                .map(|row| self.torque.as_ref().map_or(row[0], |c| c.eval(row, torque)))
                 .collect();
             self.rpm
                 .as_ref()
                 .map_or(along_torque[0], |c| c.eval(&along_torque, rpm))
         };
-        let order = get(&self.nodes[0]).order();
-        FourierSeries {
-            a0: interp(&|s| s.a0),
-            a: (0..order).map(|k| interp(&|s| s.a[k])).collect(),
-            b: (0..order).map(|k| interp(&|s| s.b[k])).collect(),
-        }
-    }
-}
-
-/// Ok when `x` lies within the nodes of `c` (to round-off), else Err with their range.
-fn inside(c: &Chebyshev, x: f64) -> Result<(), (f64, f64)> {
-    let (lo, hi) = (c.nodes[0], c.nodes[c.nodes.len() - 1]);
-    let slack = 1e-9 * hi.abs().max(1.0);
-    if x >= lo - slack && x <= hi + slack {
-        Ok(())
-    } else {
-        Err((lo, hi))
+        series_at(&self.nodes, get, &tensor)
     }
 }
 
