@@ -106,6 +106,8 @@ pub enum Outcome {
         cycles: usize,
         /// Continuation steps in load (0: the direct solve).
         continuation_steps: usize,
+        /// The direct solve failed and the retry reached the contact (`PointSolution::retried`).
+        retried: bool,
     },
     /// Refused up front (out of range).
     Refused(String),
@@ -197,6 +199,7 @@ fn solve_cell(
             h_min_m: interpolated_min(&solver.profiles()),
             cycles: s.cycles,
             continuation_steps: s.continuation_steps,
+            retried: s.retried,
         },
         Err(e @ PointError::OutOfRange { .. }) => Outcome::Refused(e.to_string()),
         Err(e) => Outcome::Failed(e.to_string()),
@@ -330,17 +333,21 @@ pub fn report(chart: &Chart, cells: &[Cell]) -> String {
                     h_min_m,
                     cycles,
                     continuation_steps,
+                    retried,
                 } => {
                     converged += 1;
                     nij.push(h_c_m / c.nij_m);
-                    let cont = if *continuation_steps > 0 {
-                        format!(
-                            ", {continuation_steps} continuation step{}",
-                            if *continuation_steps == 1 { "" } else { "s" }
-                        )
+                    let mut cont = if *retried {
+                        ", retried".to_string()
                     } else {
                         String::new()
                     };
+                    if *continuation_steps > 0 {
+                        cont += &format!(
+                            ", {continuation_steps} continuation step{}",
+                            if *continuation_steps == 1 { "" } else { "s" }
+                        );
+                    }
                     let (vs_hd_c, vs_hd_min) = if c.in_hd_range() {
                         hd_c.push(h_c_m / c.hd_m.1);
                         hd_min.push(h_min_m / c.hd_m.0);

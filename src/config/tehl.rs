@@ -404,6 +404,10 @@ pub struct PointConfig {
     pub coarsest_sweeps: usize,
     /// Under-relaxation of the Gauss–Seidel line relaxation, 0 < ω ≤ 1.5 (default 0.6).
     pub relax_gauss_seidel: f64,
+    /// Under-relaxation of the Gauss–Seidel line relaxation in the retry a failed direct
+    /// solve gets before the continuation in load, 0 < ω ≤ 1.5 (default 0.3: half the
+    /// default, the Jacobi factor unchanged; docs/tehl-point.md "Robustness").
+    pub retry_relax_gauss_seidel: f64,
     /// Under-relaxation of the Jacobi distributive relaxation, 0 < ω ≤ 1 (default 0.4).
     pub relax_jacobi: f64,
     /// Switch: a node is relaxed by Gauss–Seidel where its Poiseuille coefficient over the
@@ -449,6 +453,7 @@ impl Default for PointConfig {
             post_sweeps: 1,
             coarsest_sweeps: 20,
             relax_gauss_seidel: 0.6,
+            retry_relax_gauss_seidel: 0.3,
             relax_jacobi: 0.4,
             switch_ratio: 1.0,
             load_relaxation: 0.05,
@@ -561,6 +566,13 @@ impl PointConfig {
         check_range(
             "tehl.point.relax_gauss_seidel",
             self.relax_gauss_seidel,
+            0.01,
+            1.5,
+            "",
+        )?;
+        check_range(
+            "tehl.point.retry_relax_gauss_seidel",
+            self.retry_relax_gauss_seidel,
             0.01,
             1.5,
             "",

@@ -1,7 +1,7 @@
 //! The point-contact envelope over the Moes chart (issue 34, docs/tehl-point.md "Envelope over
 //! the Moes chart"): the coarse chart of `gearsweep bench --section point-envelope` (M 5–500 ×
-//! L 2–20, circle, 65 nodes, isothermal) — no NaN and no panic anywhere, the failures only
-//! where the docs list them (M = 500 on 65 nodes), the converged films against Hamrock–Dowson
+//! L 2–20, circle, 65 nodes, isothermal) — no NaN and no panic anywhere, the failure only
+//! where the docs list it (M = 500, L = 2 on 65 nodes), the converged films against Hamrock–Dowson
 //! and Nijenbanning within stated bands. About 6 s on the 2-core machine (two threads).
 
 use gearsweep::bench::point_envelope::{solve, Chart, Outcome};
@@ -41,10 +41,16 @@ fn coarse_moes_chart_converges_and_agrees_with_the_formulas() {
             }
             Outcome::Refused(e) => panic!("M {} L {} refused: {e}", c.m, c.l),
             Outcome::Failed(e) => {
-                assert_eq!(c.m, 500.0, "M {} L {} failed: {e}", c.m, c.l);
+                // (M 500, L 6 failed too before the retry, `PointSolver::retry`.)
+                assert!(
+                    c.m == 500.0 && c.l == 2.0,
+                    "M {} L {} failed: {e}",
+                    c.m,
+                    c.l
+                );
                 assert!(!e.contains("NaN"), "M {} L {}: {e}", c.m, c.l);
             }
         }
     }
-    assert!(converged >= 14, "{converged} of 16 converged");
+    assert!(converged >= 15, "{converged} of 16 converged");
 }

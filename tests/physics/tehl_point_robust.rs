@@ -200,3 +200,40 @@ fn out_of_range_contacts_are_refused_up_front() {
     }
     assert!(moes_m(&slow, &lub) > 5000.0);
 }
+
+/// The two classes the retry cures (docs/tehl-point.md "Robustness"): on 257 nodes M 100,
+/// L 20 diverged slowly (the residual from 3e-3 to 2e9 in 150 cycles, no cycle growing it
+/// tenfold), on 65 nodes M 500, L 6 stalled in a limit cycle at 7e-5–1.5e-4. Both now fail
+/// their direct solve within the guards and converge on the retry with the line relaxation
+/// halved; every residual of the history is finite and none above 10 (the first was 2e9).
+#[test]
+fn the_retry_reaches_a_slow_divergence_and_a_limit_cycle() {
+    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    for (m, l, nodes) in [(100.0, 20.0, 257), (500.0, 6.0, 65)] {
+        let c = point_contact_for(m, l, 0.02, 1.0);
+        let mut s = solver(nodes);
+        let f = s
+            .solve(&c, &lub, Temperature::Isothermal)
+            .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
+        assert!(f.retried, "M {m} L {l}: converged without the retry");
+        assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
+        let finest: Vec<f64> = s
+            .history()
+            .iter()
+            .filter(|r| r.nodes == nodes)
+            .map(|r| r.residual)
+            .collect();
+        assert!(
+            finest.iter().all(|r| r.is_finite() && *r < 10.0),
+            "{finest:?}"
+        );
+        println!(
+            "M {m} L {l} on {nodes}: {} cycles, {} refused, {} continuation steps, h_c {:.5} um",
+            f.cycles,
+            f.refused_cycles,
+            f.continuation_steps,
+            f.h_c_m * 1e6
+        );
+    }
+}

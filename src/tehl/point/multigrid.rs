@@ -137,6 +137,9 @@ pub struct CycleRecord {
     pub load_fraction: f64,
     /// The entrainment speed of the stage over the contact's (1 but in a continuation).
     pub speed_fraction: f64,
+    /// The cycle belongs to the retry after a failed direct solve (the line relaxation at
+    /// `tehl.point.retry_relax_gauss_seidel`, `solver.rs`).
+    pub retry: bool,
 }
 
 /// One grid level: the unknowns, the frozen coefficients and work space.
@@ -579,9 +582,14 @@ pub(super) struct Multigrid {
     recent: [f64; STALL_WINDOW],
     /// Cycles refused in the current solve.
     pub refused: usize,
+    /// The smallest finest-grid residual accepted since the window was cleared.
+    best: f64,
     /// The load and speed fractions of the current stage (stamped on each record).
     pub load_fraction: f64,
     pub speed_fraction: f64,
+    /// The retry after a failed direct solve: the line relaxation at
+    /// `tehl.point.retry_relax_gauss_seidel` (stamped on each record).
+    pub retry: bool,
 }
 
 /// Cycles of the start on its level (`Multigrid::coarse_start`).
@@ -593,6 +601,12 @@ const REFUSE_GROWTH: f64 = 10.0;
 
 /// At most this many refusals (each halving the relaxation) for one cycle.
 pub(super) const MAX_REFUSALS: usize = 6;
+
+/// Refusals stop (the cycle fails) rather than halve the relaxation factor below this: with
+/// smaller factors the sweeps hardly move P, the coarsest grid's load relaxation then moves
+/// H00 by its cap at every sweep and the iterate drifts (measured: M 100, L 20 on 257 nodes,
+/// the factor halved to 2e-5 and the central film grown to 700 H_ref in 60 cycles).
+pub(super) const MIN_RELAXATION_SCALE: f64 = 1.0 / 16.0;
 
 /// The stall rule: the residual compared with that many cycles before.
 const STALL_WINDOW: usize = 4;
@@ -636,8 +650,10 @@ impl Multigrid {
             good_streak: 0,
             recent: [f64::INFINITY; STALL_WINDOW],
             refused: 0,
+            best: f64::INFINITY,
             load_fraction: 1.0,
             speed_fraction: 1.0,
+            retry: false,
         }
     }
 
@@ -683,6 +699,12 @@ impl Multigrid {
         self.relax_ceiling = 1.0;
         self.good_streak = 0;
         self.recent = [f64::INFINITY; STALL_WINDOW];
+        self.best = f64::INFINITY;
+    }
+
+    /// Forget the smallest accepted residual (a new run of cycles towards convergence).
+    pub fn clear_best(&mut self) {
+        self.best = f64::INFINITY;
     }
 
     /// Levels in use.
@@ -704,7 +726,12 @@ impl Multigrid {
         let lv = &mut self.levels[l];
         lv.classify(second, cfg.switch_ratio);
         let scale = self.relax_scale;
-        lv.gauss_seidel_lines(second, scale * cfg.relax_gauss_seidel);
+        let gauss_seidel = if self.retry {
+            cfg.retry_relax_gauss_seidel
+        } else {
+            cfg.relax_gauss_seidel
+        };
+        lv.gauss_seidel_lines(second, scale * gauss_seidel);
         lv.film(ph);
         refresh_couette(lv);
         lv.jacobi_distributive(second, scale * cfg.relax_jacobi);
@@ -883,11 +910,14 @@ impl Multigrid {
         Ok(())
     }
 
-    /// One V-cycle on level `l` that is refused when it makes the residual non-finite or
-    /// more than [`REFUSE_GROWTH`] times `prev` (a finite `prev`): P and H00 are restored,
-    /// the relaxation halved and the cycle tried again, at most [`MAX_REFUSALS`] times. With
-    /// `load_cap`, the load step (`balance_load`) after the cycle. The accepted cycle's record
-    /// is appended; `Err` with the last refused one (the state restored) when none was.
+    /// One V-cycle on level `l` that is refused when it makes the residual non-finite, more
+    /// than [`REFUSE_GROWTH`] times `prev` (a finite `prev`) or more than [`REFUSE_GROWTH`]
+    /// times the smallest residual accepted since [`Multigrid::clear_window`] (a slow
+    /// divergence, each cycle growing the residual less than tenfold): P and H00 are
+    /// restored, the relaxation halved and the cycle tried again, at most [`MAX_REFUSALS`]
+    /// times and not below [`MIN_RELAXATION_SCALE`]. With `load_cap`, the load step
+    /// (`balance_load`) after the cycle. The accepted cycle's record is appended; `Err` with
+    /// the last refused one (the state restored) when none was.
     pub fn guarded_cycle(
         &mut self,
         l: usize,
@@ -898,6 +928,12 @@ impl Multigrid {
     ) -> Result<CycleRecord, CycleRecord> {
         self.save(l);
         let mut refused = 0;
+        let limit = REFUSE_GROWTH
+            * if prev.is_finite() {
+                prev.min(self.best)
+            } else {
+                f64::INFINITY
+            };
         loop {
             self.v_cycle(l, lub, ph);
             let step = load_cap.map_or(0.0, |cap| self.balance_load(l, ph, cap));
@@ -907,9 +943,10 @@ impl Multigrid {
                 ..self.measure(l, lub, ph)
             };
             let bad = !(rec.residual.is_finite() && rec.load_residual.is_finite())
-                || (prev.is_finite() && rec.residual > REFUSE_GROWTH * prev);
+                || rec.residual > limit;
             if !bad {
                 self.adapt(rec.residual, prev);
+                self.best = self.best.min(rec.residual);
                 self.push(rec);
                 return Ok(rec);
             }
@@ -921,7 +958,7 @@ impl Multigrid {
                 .max(STALL_FLOOR);
             self.relax_scale *= 0.5;
             self.good_streak = 0;
-            if refused > MAX_REFUSALS {
+            if refused > MAX_REFUSALS || self.relax_scale < MIN_RELAXATION_SCALE {
                 return Err(rec);
             }
         }
@@ -954,6 +991,7 @@ impl Multigrid {
     /// Forget the residual window (a new level or a new stage starts).
     pub fn clear_window(&mut self) {
         self.recent = [f64::INFINITY; STALL_WINDOW];
+        self.best = f64::INFINITY;
         self.good_streak = 0;
     }
 
@@ -996,6 +1034,7 @@ impl Multigrid {
             refused: 0,
             load_fraction: self.load_fraction,
             speed_fraction: self.speed_fraction,
+            retry: self.retry,
         }
     }
 }

@@ -121,6 +121,9 @@ pub struct PointReport {
     pub refused_cycles: usize,
     /// Coarse levels the full-multigrid start dropped (their film was not positive).
     pub dropped_levels: usize,
+    /// The direct solve failed and the retry (`tehl.point.retry_relax_gauss_seidel`) reached
+    /// the contact, directly or through the continuation in load.
+    pub retried: bool,
     /// The factor on the configured relaxation factors at the end.
     pub relaxation: f64,
     /// The convergence history: one record per cycle.
@@ -188,6 +191,7 @@ impl PointReport {
             load_fraction: f.load_fraction_start,
             refused_cycles: f.refused_cycles,
             dropped_levels: f.dropped_levels,
+            retried: f.retried,
             relaxation: f.relaxation,
             history: history.to_vec(),
         }
@@ -284,8 +288,13 @@ impl fmt::Display for PointReport {
         )?;
         writeln!(
             f,
-            "  guards        {} refused cycles, {} coarse levels dropped from the start, relaxation factor {:.3}; continuation: {} load steps from {:.4} of the load",
-            self.refused_cycles, self.dropped_levels, self.relaxation, self.continuation_steps, self.load_fraction
+            "  guards        {} refused cycles, {} coarse levels dropped from the start, relaxation factor {:.3}{}; continuation: {} load steps from {:.4} of the load",
+            self.refused_cycles,
+            self.dropped_levels,
+            self.relaxation,
+            if self.retried { ", retried with the retry's line relaxation" } else { "" },
+            self.continuation_steps,
+            self.load_fraction
         )?;
         writeln!(
             f,

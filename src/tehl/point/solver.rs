@@ -136,6 +136,9 @@ pub struct PointSolution {
     pub refused_cycles: usize,
     /// Coarse levels the full-multigrid start dropped because their film was not positive.
     pub dropped_levels: usize,
+    /// The direct solve failed and the contact was reached by the retry (the line relaxation
+    /// at `tehl.point.retry_relax_gauss_seidel`, directly or by the continuation after it).
+    pub retried: bool,
     /// The factor on the relaxation factors at the end (1: as configured).
     pub relaxation: f64,
     /// Domain [X_in, X_out, Y_e] in semi-axes a_x (Y ∈ [−Y_e, Y_e]).
@@ -277,13 +280,35 @@ impl PointSolver {
         self.continuation_steps = 0;
         self.load_fraction_start = 1.0;
         self.dropped_levels = 0;
+        self.mg.retry = false;
         self.set_stage(1.0);
         match self.solve_isothermal(c, lub) {
             Ok(()) => {}
-            Err(e) if continuable(&e) => self.continuation(c, lub, e)?,
+            Err(e) if continuable(&e) => self.retry(c, lub, e)?,
             Err(e) => return Err(e),
         }
         self.thermal_phase(lub, temperature)
+    }
+
+    /// After the direct solve of `c` failed numerically with `direct`: the direct solve again
+    /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel` (kept for the rest
+    /// of the solve), then the continuation in load. Measured (docs/tehl-point.md
+    /// "Robustness"): the stalls and slow divergences the guards catch are cycles whose line
+    /// Gauss–Seidel factor is too large against the Jacobi one — halving both (the guards'
+    /// own remedy) does not cure them, halving the line factor alone does.
+    fn retry(
+        &mut self,
+        c: &PointContact,
+        lub: &Lubricant,
+        direct: PointError,
+    ) -> Result<(), PointError> {
+        self.mg.retry = true;
+        self.set_stage(1.0);
+        match self.solve_isothermal(c, lub) {
+            Ok(()) => Ok(()),
+            Err(e) if continuable(&e) => self.continuation(c, lub, direct),
+            Err(e) => Err(e),
+        }
     }
 
     /// The direct isothermal solve of `c`: scales, the full-multigrid start, V-cycles.
@@ -436,6 +461,7 @@ impl PointSolver {
     ) -> Result<CycleRecord, PointError> {
         let top = self.mg.levels.len() - 1;
         let mut rec = self.mg.measure(top, lub, &self.ph);
+        self.mg.clear_best();
         let cap = self.cfg.point.load_step.then_some(LOAD_STEP_CAP);
         for _ in 0..max {
             if self.is_converged(&rec) {
@@ -749,6 +775,7 @@ impl PointSolver {
             load_fraction_start: self.load_fraction_start,
             refused_cycles: self.mg.refused,
             dropped_levels: self.dropped_levels,
+            retried: self.mg.retry,
             relaxation: self.mg.relax_scale,
             domain_semi_axes: [ph.x0, ph.x0 + ph.lx, -ph.y0],
             nodes: [nx, ny, nz],
