@@ -29,6 +29,9 @@
 //! - `point-envelope`: the point-contact solver over a Moes chart of (M, L) against
 //!   Hamrock–Dowson and Nijenbanning, and its figure (`point_envelope`; no wall times, so its
 //!   output is a CI block of docs/tehl-point.md).
+//! - `point-draws`: the point-contact solver on seeded random contacts of issue 34's range,
+//!   each on a list of grids (`point_draws`): outcomes, cycles, the wall-time ratio of
+//!   successive grids under the same load.
 //! - `plot`: drawing a bifurcation figure of 10⁶ Poincaré points (4000 Ω × 250 points).
 //! - `boundaries`: the operating map's curves against the brute-force grid that would locate
 //!   the same boundaries (steps of 1e-3 in Ω, 0.005 in f_m), in integrator steps.
@@ -46,6 +49,7 @@ use anyhow::{anyhow, bail};
 use std::time::Instant;
 
 mod boundaries;
+mod point_draws;
 pub mod point_envelope;
 mod scale;
 
@@ -131,6 +135,11 @@ pub const SECTIONS: &[Section] = &[
         name: "point-envelope",
         about: "point-contact TEHL over a Moes chart (coarse: M 5-500 x L 2-20, circle, 65 nodes, isothermal; GEARSWEEP_POINT_ENVELOPE=full: M 1-2000 x L 1-25, R_y/R_x 1, 4, 8, 65-513 nodes, isothermal and thermal): converged fraction, h_c and h_min against Hamrock-Dowson and Nijenbanning, the figure",
         run: point_envelope::run,
+    },
+    Section {
+        name: "point-draws",
+        about: "point-contact TEHL on 40 random contacts of the issue's range (F 50-3000 N, R_x 5-50 mm, R_y/R_x 1-8, u_e 0.5-20 m/s, SRR 0-1), each on 129 and 257 nodes (GEARSWEEP_POINT_DRAWS_NODES, _COUNT, _SEED, _THERMAL): converged fraction, cycles, the wall-time ratio of successive grids",
+        run: point_draws::run,
     },
     Section {
         name: "scale",

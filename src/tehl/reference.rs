@@ -461,6 +461,39 @@ pub fn point_contact_for(m: f64, l: f64, rx: f64, ratio: f64) -> PointContact {
     }
 }
 
+/// `count` random point contacts of issue 34's range, seeded (SplitMix64 from `seed`): F
+/// 50–3000 N, R_x 5–50 mm, u_e 0.5–20 m/s log-uniform, R_y/R_x 1–8 and SRR u_s/u_e 0–1
+/// uniform — Hertz pressures 0.3–3.9 GPa, the contacts of gears, bearings and test rigs. The
+/// draws `tests/physics/tehl_point_robust.rs` holds and `gearsweep bench --section
+/// point-draws` times.
+pub fn point_draws(seed: u64, count: usize) -> Vec<PointContact> {
+    let mut state = seed;
+    let mut unit = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let log_uniform = |lo: f64, hi: f64, u: f64| (lo.ln() + u * (hi / lo).ln()).exp();
+    (0..count)
+        .map(|_| {
+            let load_n = log_uniform(50.0, 3000.0, unit());
+            let rx_m = log_uniform(5e-3, 50e-3, unit());
+            let ry_m = rx_m * (1.0 + 7.0 * unit());
+            let u_e = log_uniform(0.5, 20.0, unit());
+            let u_s = unit() * u_e;
+            PointContact {
+                load_n,
+                rx_m,
+                ry_m,
+                u_e,
+                u_s,
+            }
+        })
+        .collect()
+}
+
 /// The isothermal point-contact validation grid, in the elastic–piezoviscous regime the two
 /// formulas fit: R_y/R_x = 1, 4, 10, 26 (k = 1, 2.5, 4.5, 8.1) × Moes M = 20 … 500 × L =
 /// 5 … 20, R_x = 20 mm (12 cases; p_H 0.2–1.2 GPa). The cases outside it that docs/tehl-point.md

@@ -5,7 +5,7 @@
 
 use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
 use gearsweep::tehl::film::closed_form::hertz_point;
-use gearsweep::tehl::reference::hamrock_dowson;
+use gearsweep::tehl::reference::{hamrock_dowson, point_draws};
 use gearsweep::tehl::{Lubricant, PointContact, PointError, PointSolver, Temperature};
 
 fn lubricant() -> Lubricant {
@@ -100,50 +100,14 @@ fn the_issues_thermal_sliding_contact_converges() {
     assert!(dt > 0.0 && di > 0.0 && (dt - di).abs() < 0.05, "{dt} {di}");
 }
 
-/// A fixed-seed generator (SplitMix64) for the random contacts.
-struct Draws(u64);
-
-impl Draws {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        (lo.ln() + self.uniform() * (hi / lo).ln()).exp()
-    }
-
-    /// A contact of the issue's range: F 50–3000 N, R_x 5–50 mm, R_y/R_x 1–8, u_e
-    /// 0.5–20 m/s (log-uniform but the ratio), SRR 0–1.
-    fn contact(&mut self) -> PointContact {
-        let load_n = self.log_uniform(50.0, 3000.0);
-        let rx_m = self.log_uniform(5e-3, 50e-3);
-        let ry_m = rx_m * (1.0 + 7.0 * self.uniform());
-        let u_e = self.log_uniform(0.5, 20.0);
-        let u_s = self.uniform() * u_e;
-        PointContact {
-            load_n,
-            rx_m,
-            ry_m,
-            u_e,
-            u_s,
-        }
-    }
-}
-
 /// `count` seeded draws on `nodes` nodes, isothermal (`thermal` false) or every other one
 /// thermal: each must converge or, above 3.5 GPa or M = 5000, be refused up front; returns
 /// the failures (printed).
 fn draws(seed: u64, count: usize, nodes: usize, thermal: bool) -> Vec<String> {
     let lub = lubricant();
     let mut s = solver(nodes);
-    let mut g = Draws(seed);
     let mut failed = Vec::new();
-    for k in 0..count {
-        let c = g.contact();
+    for (k, c) in point_draws(seed, count).into_iter().enumerate() {
         let t = Temperature::from_thermal(thermal && k % 2 == 1);
         let p_h = hertz_point(c.load_n, c.rx_m, c.ry_m, lub.e_reduced_pa).p_h_pa;
         let m = moes_m(&c, &lub);
@@ -173,6 +137,14 @@ fn seeded_isothermal_draws_converge() {
 #[ignore = "slow tier: scripts/test.sh --slow"]
 fn two_hundred_draws_converge_on_the_default_grid() {
     assert!(draws(1, 200, 129, false).is_empty());
+}
+
+/// The first 40 of those draws on 257 nodes (about 2–3 min on this machine; `gearsweep bench
+/// --section point-draws` solves the same draws on 129 and 257 nodes and times them).
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn forty_draws_converge_on_257_nodes() {
+    assert!(draws(1, 40, 257, false).is_empty());
 }
 
 /// Beyond 3.5 GPa or M = 5000 the solve is refused before any work, naming the quantity and

@@ -485,7 +485,11 @@ impl Level {
                 continue;
             }
             thomas(&self.la, &mut self.lb, &self.lc, &mut self.ld);
-            if self.ld.iter().any(|d| !d.is_finite()) {
+            if self
+                .ld
+                .iter()
+                .any(|d| !d.is_finite() || d.abs() > LINE_STEP_MAX)
+            {
                 // a singular line (a trial iterate without flow): leave it to the next sweep
                 continue;
             }
@@ -601,6 +605,10 @@ const REFUSE_GROWTH: f64 = 10.0;
 
 /// At most this many refusals (each halving the relaxation) for one cycle.
 pub(super) const MAX_REFUSALS: usize = 6;
+
+/// A line Gauss–Seidel solve whose pressure change exceeds this anywhere (in Hertz units, before
+/// the relaxation factor) is left to the next sweep, as a singular one is.
+const LINE_STEP_MAX: f64 = 10.0;
 
 /// Refusals stop (the cycle fails) rather than halve the relaxation factor below this: with
 /// smaller factors the sweeps hardly move P, the coarsest grid's load relaxation then moves
