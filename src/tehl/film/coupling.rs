@@ -115,6 +115,10 @@ pub(in crate::tehl) struct CouplingParams {
     /// Largest relative heat-budget imbalance of a converged field
     /// ([`HEAT_BUDGET_TOLERANCE`]).
     pub heat_budget_tolerance: f64,
+    /// The heat the imbalance is measured against when the film generates less
+    /// ([`conduction_heat_floor`](super::thermal::conduction_heat_floor) at `tolerance_t_k`
+    /// over the Hertz area), W/m (line) or W (point).
+    pub heat_floor: f64,
 }
 
 /// The buffers of the outer iteration over a temperature field of a given length (the part
@@ -446,7 +450,7 @@ fn converged<F: CoupledFilm>(
         return Err(film.diverged(p, "a station without a root"));
     }
     let (sol, heat) = film.solution(lub, p.updates, p.change_k);
-    if heat.imbalance().abs() > prm.heat_budget_tolerance {
+    if heat.imbalance_over(prm.heat_floor).abs() > prm.heat_budget_tolerance {
         return Err(film.diverged(p, "heat budget not closed"));
     }
     Ok(sol)

@@ -45,6 +45,12 @@ pub struct SweepInput<'a> {
     /// Hold both surfaces at T0 (`tehl.solid_temperature = "ambient"`, the inlet analyses'
     /// assumption) instead of Jaeger's moving-source temperatures.
     pub ambient_surfaces: bool,
+    /// The line's mass flux changes along x by a flow across it (a row y = const of a point
+    /// contact: side leakage): the change of each station's flux is that flow, leaving or
+    /// entering every layer in proportion to its cell at the layer's own temperature
+    /// (`thermal.rs`). False (a line contact): the flux is constant along x and its small
+    /// discrete change is spread over the layers as interface flux.
+    pub side_leakage: bool,
 }
 
 /// The surfaces and the shear law of a contact as an energy sweep takes them.
@@ -196,6 +202,7 @@ impl SweepFields {
             a_m: contact.a_m,
             min_peclet: cfg.solid_min_peclet,
             law: contact.law,
+            side_leakage: false,
         }
     }
 }

@@ -61,7 +61,9 @@ pub(super) struct Place<'a> {
 }
 
 /// The neighbours of a station, frozen while it is solved: their temperatures (θ = T − T0)
-/// and layer fluxes, the station's own layer fluxes and the interface fluxes from continuity.
+/// and layer fluxes, the station's own layer fluxes, the interface fluxes from continuity
+/// and the flow across the line into each layer (side leakage, kg/(m² s); zero for a line
+/// contact).
 #[derive(Debug, Clone)]
 struct Neighbours {
     prev: Vec<f64>,
@@ -70,6 +72,7 @@ struct Neighbours {
     fnext: Vec<f64>,
     fk: Vec<f64>,
     vert: Vec<f64>,
+    side: Vec<f64>,
 }
 
 /// The across-film flow at the station's temperatures: the column, the velocity profile, the
@@ -140,6 +143,7 @@ impl StationSystem {
                 fnext: z(layers),
                 fk: z(layers),
                 vert: z(layers + 1),
+                side: z(layers),
             },
             flow: Dissipation {
                 col: Column::new(layers),
@@ -203,6 +207,13 @@ impl StationSystem {
             cum += 0.5 * (nb.fnext[k] - nb.fprev[k]);
             cells += at.cells[k];
             nb.vert[k + 1] = -(cum - total * cells) / dx;
+            // what the layer's faces carry out beyond what enters them: the flow across the
+            // line (side leakage), entering (> 0) or leaving at the layer's temperature
+            nb.side[k] = if inp.side_leakage {
+                total * at.cells[k] / dx
+            } else {
+                0.0
+            };
         }
         nb.vert[nz] = 0.0;
         StationCoefficients {
@@ -244,7 +255,9 @@ impl StationSystem {
     }
 
     /// Convection C_k of layer cell k (W/m²) at `theta` and its coefficients on θ_{k−1},
-    /// θ_k, θ_{k+1} (the layer fluxes are those of the flow entering the sweep).
+    /// θ_k, θ_{k+1} (the layer fluxes are those of the flow entering the sweep): through the
+    /// cell's faces in x and ζ, less the flow across the line into it at θ_k (side leakage:
+    /// the convection of a uniform θ vanishes).
     fn convection(&self, c: &StationCoefficients, k: usize, theta: &[f64]) -> ([f64; 3], f64) {
         let nz = self.layers;
         let nb = &self.nb;
@@ -267,10 +280,11 @@ impl StationSystem {
         };
         let up_d = if md > 0.0 && k > 0 { th(k - 1) } else { tk };
         let cx = c.c / c.dx;
-        let value = cx * (fp * up_p - fm * up_m) + c.c * (mu * up_u - md * up_d);
+        let side = nb.side[k];
+        let value = cx * (fp * up_p - fm * up_m) + c.c * (mu * up_u - md * up_d) - c.c * side * tk;
         let coef = [
             -c.c * md.max(0.0),
-            cx * (fp.max(0.0) - fm.min(0.0)) + c.c * (mu.max(0.0) - md.min(0.0)),
+            cx * (fp.max(0.0) - fm.min(0.0)) + c.c * (mu.max(0.0) - md.min(0.0) - side),
             c.c * mu.min(0.0),
         ];
         (coef, value)
@@ -497,6 +511,7 @@ mod tests {
                 min_peclet: 2.0,
                 ambient_surfaces: false,
                 law,
+                side_leakage: false,
             };
             let t: Vec<f64> = (0..n * nz)
                 .map(|j| 320.0 + (j % nz) as f64 + 2.0 * (j / nz) as f64)

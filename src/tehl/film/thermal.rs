@@ -136,7 +136,8 @@ pub struct HeatBudget {
     /// Heat conducted into the two solids, ∫ (q1 + q2) dx.
     pub to_solids_w_per_m: f64,
     /// Heat carried out of the domain by the oil, ∫ ρ c u (T − T0) dz at the outlet plus what
-    /// the back-flow carries out through the inlet.
+    /// the back-flow carries out through the inlet (and, on a row of a point contact, what
+    /// the side leakage carries across the row).
     pub convected_w_per_m: f64,
 }
 
@@ -149,6 +150,29 @@ impl HeatBudget {
             0.0
         }
     }
+
+    /// The imbalance (heat to the solids + convected out − generated) relative to the heat
+    /// generated or `floor`, the larger (same units as the budget): a contact that generates
+    /// almost nothing (L ≈ 2, mm/s) is measured against the heat its field carries at the
+    /// temperature tolerance ([`conduction_heat_floor`]), not against its own near-zero
+    /// heat.
+    pub fn imbalance_over(&self, floor: f64) -> f64 {
+        let scale = self.generated_w_per_m.max(floor);
+        if scale > 0.0 {
+            (self.to_solids_w_per_m + self.convected_w_per_m - self.generated_w_per_m) / scale
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The heat conducted across a film of thickness `h_m` by a temperature difference
+/// `tolerance_t_k` over `area` (m per unit length of a line contact, m² of a point contact):
+/// K ΔT/h · area, W/m or W — the heat-budget floor of a converged field
+/// ([`HeatBudget::imbalance_over`]): a budget off by less than a fraction of it is a field
+/// settled to its temperature tolerance.
+pub fn conduction_heat_floor(lub: &Lubricant, tolerance_t_k: f64, h_m: f64, area: f64) -> f64 {
+    lub.k_oil * tolerance_t_k / h_m * area
 }
 
 /// The temperature solver of one line of stations: the sweep's fixed coefficients (Jaeger's,
@@ -360,6 +384,21 @@ impl Thermal {
         (a1, a2)
     }
 
+    /// What the flow across the line (side leakage) carries out of station i's cell at its
+    /// layers' temperatures, W/m: the station's flux change along x leaves (a falling flux)
+    /// or enters (a rising one) every layer in proportion to its cell, as the station's
+    /// convection has it (`station_system.rs`).
+    fn side_heat(&self, lub: &Lubricant, t: &[f64], i: usize) -> f64 {
+        let nz = self.layers;
+        let down = if i + 1 == self.nodes { i } else { i + 1 };
+        let (mut total, mut mean) = (0.0, 0.0);
+        for k in 0..nz {
+            total += 0.5 * (self.flux[down * nz + k] - self.flux[(i - 1) * nz + k]);
+            mean += self.cells[k] * (t[i * nz + k] - lub.t0_k);
+        }
+        -lub.c_oil * total * mean
+    }
+
     /// The heat budget of the last sweep, on the sweep's own cells: what is generated, what
     /// the solids take, and what the oil carries out through the outlet and (back-flow)
     /// through the inlet. The scheme is conservative, so at a converged temperature field the
@@ -377,6 +416,9 @@ impl Thermal {
             }
             b.generated_w_per_m += dx * inp.fill[i] * inp.h_m[i] * col;
             b.to_solids_w_per_m += dx * (self.q1[i] + self.q2[i]);
+            if inp.side_leakage {
+                b.convected_w_per_m += self.side_heat(lub, t, i);
+            }
         }
         let (last, inlet) = ((n - 1) * nz, first * nz);
         for k in 0..nz {
@@ -477,6 +519,7 @@ mod tests {
                 min_peclet: 1e-6,
                 ambient_surfaces: false,
                 law: Law::Newtonian,
+                side_leakage: false,
             };
             let mut th = Thermal::new(n, nz);
             let mut t = vec![303.0; n * nz];

@@ -9,6 +9,7 @@ use super::solver::{LineSolution, LineSolver, NewtonProgress};
 use super::LineError;
 use crate::tehl::film::coupling::{self, CoupledFilm, Coupling, CouplingParams};
 use crate::tehl::film::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
+use crate::tehl::film::thermal::conduction_heat_floor;
 use crate::tehl::film::{HeatBudget, Lubricant, Temperature, ThermalProgress};
 
 impl LineSolver {
@@ -21,6 +22,7 @@ impl LineSolver {
         step: f64,
     ) -> Result<LineSolution, LineError> {
         let cfg = self.settings();
+        let sc = self.grid.sc();
         let prm = CouplingParams {
             relaxation: cfg.thermal_relaxation,
             min_relaxation: MIN_RELAXATION,
@@ -29,6 +31,7 @@ impl LineSolver {
             budget: self.attempt.update_budget(),
             stall_updates: cfg.thermal_stall_updates,
             heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
+            heat_floor: conduction_heat_floor(lub, cfg.tolerance_t_k, sc.hs * sc.h_ref, 2.0 * sc.a),
         };
         let converged = step < cfg.tolerance_p;
         self.newton = NewtonProgress {

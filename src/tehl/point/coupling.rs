@@ -52,7 +52,10 @@ impl CoupledFilm for PointSolver {
         self.mirror_temperatures();
         let pc = &self.cfg.point;
         let (cycles, updates, max) = (pc.thermal_cycles, pc.max_thermal_updates, pc.max_cycles);
-        let rec = match self.converge(lub, cycles, change) {
+        // at least one cycle: pressures left within their tolerance would otherwise stay
+        // frozen while the temperatures settle for them, and the cycle that finally follows
+        // moves the field by more than `tolerance_t_k` again (module doc)
+        let rec = match self.converge(lub, (1, cycles), change) {
             Ok(r) => r,
             Err(PointError::NotConverged { .. } | PointError::CyclesRefused { .. }) => {
                 let top = self.mg.levels.len() - 1;

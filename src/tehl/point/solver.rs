@@ -46,7 +46,7 @@ use crate::tehl::film::coupling::{self, Coupling, CouplingParams};
 use crate::tehl::film::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use crate::tehl::film::flow::{NodeState, SweepContact, SweepFields, SweepInput};
 use crate::tehl::film::rheology::{Column, Law};
-use crate::tehl::film::thermal::Thermal;
+use crate::tehl::film::thermal::{conduction_heat_floor, Thermal};
 use crate::tehl::film::{HeatBudget, Lubricant, PointContact, Temperature};
 use serde::Serialize;
 
@@ -291,7 +291,7 @@ impl PointSolver {
         self.prepare(c, lub)?;
         self.mg.reset_relaxation();
         self.start(lub)?;
-        self.converge(lub, self.cfg.point.max_cycles, 0.0)?;
+        self.converge(lub, (0, self.cfg.point.max_cycles), 0.0)?;
         Ok(())
     }
 
@@ -316,6 +316,12 @@ impl PointSolver {
             budget: pc.max_thermal_updates,
             stall_updates: cfg.thermal_stall_updates,
             heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
+            heat_floor: conduction_heat_floor(
+                lub,
+                cfg.tolerance_t_k,
+                self.ph.hs * self.ph.h_ref,
+                4.0 * self.ph.a * self.a_y,
+            ),
         };
         coupling::iterate(self, lub, &prm, true)
     }
@@ -426,19 +432,19 @@ impl PointSolver {
         let _ = lub;
     }
 
-    /// Guarded V-cycles on the finest grid until converged, at most `max` (counted in
-    /// `cycles`); `dt` is the last temperature change, for the error.
+    /// Guarded V-cycles on the finest grid until converged, at least `min` and at most `max`
+    /// (counted in `cycles`); `dt` is the last temperature change, for the error.
     pub(super) fn converge(
         &mut self,
         lub: &Lubricant,
-        max: usize,
+        (min, max): (usize, usize),
         dt: f64,
     ) -> Result<CycleRecord, PointError> {
         let top = self.mg.levels.len() - 1;
         let mut rec = self.mg.measure(top, lub, &self.ph);
         let cap = self.cfg.point.load_step.then_some(LOAD_STEP_CAP);
-        for _ in 0..max {
-            if self.is_converged(&rec) {
+        for done in 0..max {
+            if done >= min && self.is_converged(&rec) {
                 break;
             }
             rec = match self.mg.guarded_cycle(top, lub, &self.ph, rec.residual, cap) {
@@ -543,7 +549,7 @@ impl PointSolver {
         let target = self.h_c_warm / old.h_ref * ph.h_ref;
         lv.h00 = target - central_value(lv, &ph, &lv.h);
         self.mg.clear_window();
-        self.converge(lub, self.cfg.point.max_cycles, 0.0)?;
+        self.converge(lub, (0, self.cfg.point.max_cycles), 0.0)?;
         Ok(())
     }
 
@@ -915,7 +921,9 @@ fn sweep_contact(ph: &Physics) -> SweepContact {
 /// the second node on (oil enters at T0), the gap filled, the surfaces as
 /// `tehl.solid_temperature`.
 fn row_input<'a>(r: &'a SweepFields, ph: &Physics, hx: f64, cfg: &TehlConfig) -> SweepInput<'a> {
-    r.input(1, ph.a * hx, &sweep_contact(ph), cfg)
+    let mut inp = r.input(1, ph.a * hx, &sweep_contact(ph), cfg);
+    inp.side_leakage = true;
+    inp
 }
 
 /// Reject contacts the solver cannot treat.
