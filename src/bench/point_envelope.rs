@@ -2,7 +2,8 @@
 //! the point-contact solver over a chart of Moes' load M = W(2U)^(−3/4) and lubricant
 //! parameter L = G(2U)^(1/4) (W, U, G the Hamrock–Dowson groups on R_x; `point_groups`),
 //! each (M, L) a physical contact at R_x = 20 mm (`point_contact_for`: the seed lubricant's
-//! η0 and α, the seed solids' E′) solved with the validation's Barus lubricant. For every
+//! η0 and α, the seed solids' E′) solved with the validation's Barus lubricant (Newtonian;
+//! the thermal cells with the Eyring law, `materials`). For every
 //! cell: converged or the error, h_c, h_min (the node minimum refined by a parabola along x
 //! and along y), their ratios to Hamrock–Dowson inside the range the validation holds it to
 //! (M 20–500 × L 5–20) and h_c's to Nijenbanning over the whole chart; the converged
@@ -161,9 +162,18 @@ impl Cell {
     }
 }
 
-/// The lubricant and solids every cell is solved with.
-fn materials() -> Lubricant {
-    Lubricant::new(&barus_lubricant(true), &SolidsConfig::default())
+/// The lubricant and solids every cell is solved with: the validation's Barus lubricant,
+/// Newtonian isothermal; thermal with the seed lubricant's Eyring law (τ0) on the same
+/// viscosity. A Newtonian film at speed heats without bound in the exit constriction of its
+/// isothermal pressure spike (the Poiseuille shear under the spike's gradient at the
+/// viscosity of the Hertz zone): at L = 20 the first temperature sweep passed 1000 K at every
+/// M (docs/tehl-point.md, "Robustness").
+fn materials(temperature: Temperature) -> Lubricant {
+    let mut cfg = barus_lubricant(true);
+    if temperature.is_thermal() {
+        cfg.rheology = crate::config::Rheology::Eyring;
+    }
+    Lubricant::new(&cfg, &SolidsConfig::default())
 }
 
 /// The node minimum of the film refined by the parabola through it and its neighbours along
@@ -232,7 +242,10 @@ pub fn solve(chart: &Chart, threads: usize) -> Vec<Cell> {
     std::thread::scope(|scope| {
         for _ in 0..threads.max(1) {
             scope.spawn(|| {
-                let lub = materials();
+                let lubs = [
+                    materials(Temperature::Isothermal),
+                    materials(Temperature::Thermal),
+                ];
                 let mut solvers: Vec<(usize, PointSolver)> = Vec::new();
                 loop {
                     let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -249,7 +262,8 @@ pub fn solve(chart: &Chart, threads: usize) -> Vec<Cell> {
                             solvers.len() - 1
                         }
                     };
-                    let cell = solve_cell(&mut solvers[idx].1, &lub, ml, slice);
+                    let lub = &lubs[usize::from(slice.2.is_thermal())];
+                    let cell = solve_cell(&mut solvers[idx].1, lub, ml, slice);
                     if let Ok(mut r) = results.lock() {
                         r[k] = Some(cell);
                     }
@@ -398,7 +412,7 @@ pub fn draw(chart: &Chart, cells: &[Cell], path: &std::path::Path) -> anyhow::Re
     if slice.is_empty() {
         bail!("no isothermal circle slice on {nodes} nodes to draw");
     }
-    let lub = materials();
+    let lub = materials(Temperature::Isothermal);
     let hd = move |m: f64, l: f64| -> f64 {
         let c = point_contact_for(m, l, RX_M, 1.0);
         let gr = c.groups(&lub);

@@ -426,8 +426,21 @@ pub struct PointConfig {
     /// V-cycles after each temperature update, at most, before the next update unless the
     /// residual is already below `tolerance` (default 4).
     pub thermal_cycles: usize,
-    /// Temperature updates at most (default 60).
+    /// Temperature updates at most (default 100; the chart's M 500, L 20 cell takes 61).
     pub max_thermal_updates: usize,
+    /// Temperature change below which the point solver's temperature iteration has
+    /// converged, K (default 0.01; the line solver keeps `tehl.tolerance_t_k`, 1e-3). The
+    /// pressures are converged to `tolerance`, not to round-off as the line solver's Newton
+    /// does, and their last cycles move the temperatures by a few mK; 0.01 K against 1e-3 K
+    /// moves h_c by 1e-6 (docs/tehl-point.md, "Robustness").
+    pub tolerance_t_k: f64,
+    /// Memory of the Anderson acceleration of the point solver's temperature iteration
+    /// (0–20, default 0: plain damped updates). The point solver re-converges the pressures
+    /// by at most `thermal_cycles` V-cycles after an update, so the map the acceleration
+    /// models moves with the lagging pressures and its secant steps go astray
+    /// (docs/tehl-point.md, "Robustness"); the line solver, whose Newton converges the
+    /// pressures after every update, keeps `tehl.anderson_depth`.
+    pub anderson_depth: usize,
 }
 
 impl Default for PointConfig {
@@ -456,7 +469,9 @@ impl Default for PointConfig {
             tolerance: 2.0e-5,
             tolerance_load: 5.0e-7,
             thermal_cycles: 4,
-            max_thermal_updates: 60,
+            max_thermal_updates: 100,
+            tolerance_t_k: 0.01,
+            anderson_depth: 0,
         }
     }
 }
@@ -548,6 +563,7 @@ impl PointConfig {
             ("tehl.point.post_sweeps", self.post_sweeps, 0, 20),
             ("tehl.point.coarsest_sweeps", self.coarsest_sweeps, 1, 1000),
             ("tehl.point.thermal_cycles", self.thermal_cycles, 1, 100),
+            ("tehl.point.anderson_depth", self.anderson_depth, 0, 20),
             (
                 "tehl.point.max_thermal_updates",
                 self.max_thermal_updates,
@@ -582,6 +598,13 @@ impl PointConfig {
             "",
         )?;
         check_range("tehl.point.tolerance", self.tolerance, 1.0e-14, 1.0e-1, "")?;
+        check_range(
+            "tehl.point.tolerance_t_k",
+            self.tolerance_t_k,
+            1.0e-9,
+            10.0,
+            " K",
+        )?;
         check_range(
             "tehl.point.tolerance_load",
             self.tolerance_load,

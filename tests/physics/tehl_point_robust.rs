@@ -5,7 +5,7 @@
 
 use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
 use gearsweep::tehl::film::closed_form::hertz_point;
-use gearsweep::tehl::reference::hamrock_dowson;
+use gearsweep::tehl::reference::{barus_lubricant, hamrock_dowson, point_contact_for};
 use gearsweep::tehl::{Lubricant, PointContact, PointError, PointSolver, Temperature};
 
 fn lubricant() -> Lubricant {
@@ -199,4 +199,42 @@ fn out_of_range_contacts_are_refused_up_front() {
         assert!(s.history().is_empty());
     }
     assert!(moes_m(&slow, &lub) > 5000.0);
+}
+
+/// The thermal contact at speed (F 300 N, R 20 mm, u_e 10 m/s, pure rolling) on 65
+/// nodes: it diverged ("too many updates", 20–90 K changes mid-film in the inlet) while the
+/// rows' energy march kept the heat of the side leakage; now it converges, its heat budget
+/// closes, and inlet heating leaves h_c below the isothermal film (docs/tehl-point.md,
+/// "Robustness"). And the chart's L = 2 cell at M 20 (u_e 0.8 mm/s), whose film generates
+/// almost no heat: its budget is measured against the conduction floor, not against that
+/// near-zero heat ("heat budget not closed" before).
+#[test]
+fn thermal_contact_at_speed_and_a_cold_slow_contact_converge() {
+    let mut s = solver(65);
+    let c = contact(300.0, 20.0, 10.0, 0.0);
+    let t = solve(&mut s, &c, Temperature::Thermal);
+    let iso = solve(&mut s, &c, Temperature::Isothermal);
+    assert!(t.heat.imbalance().abs() < 0.01, "{:?}", t.heat);
+    assert!(
+        t.dt_film_k > 10.0 && t.h_c_m < 0.9 * iso.h_c_m,
+        "{t:?} {iso:?}"
+    );
+    println!(
+        "10 m/s: h_c {:.4} um thermal, {:.4} isothermal, {} updates, film +{:.1} K",
+        t.h_c_m * 1e6,
+        iso.h_c_m * 1e6,
+        t.thermal_updates,
+        t.dt_film_k
+    );
+    let barus = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    let slow = point_contact_for(20.0, 2.0, 0.02, 1.0);
+    let f = match s.solve(&slow, &barus, Temperature::Thermal) {
+        Ok(f) => f,
+        Err(e) => panic!("{slow:?}: {e}"),
+    };
+    let i = s.solve(&slow, &barus, Temperature::Isothermal).unwrap();
+    assert!(
+        f.dt_film_k < 1e-3 && (f.h_c_m / i.h_c_m - 1.0).abs() < 1e-3,
+        "{f:?}"
+    );
 }

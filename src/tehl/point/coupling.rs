@@ -32,6 +32,11 @@ impl CoupledFilm for PointSolver {
         self.station_residual_k
     }
 
+    fn cooled_station_retry(&mut self, on: bool) -> bool {
+        self.thermal.set_cooled_retry(on);
+        true
+    }
+
     fn save_pressures(&mut self) {
         let lv = self.mg.finest();
         self.p_best.copy_from_slice(&lv.p);
@@ -50,6 +55,9 @@ impl CoupledFilm for PointSolver {
 
     fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, PointError> {
         self.mirror_temperatures();
+        // new temperatures, a new problem: the cycles' stall window starts afresh (a residual
+        // held up by the last update is no stall of the relaxation)
+        self.mg.clear_window();
         let pc = &self.cfg.point;
         let (cycles, updates, max) = (pc.thermal_cycles, pc.max_thermal_updates, pc.max_cycles);
         // at least one cycle: pressures left within their tolerance would otherwise stay
@@ -92,11 +100,13 @@ impl CoupledFilm for PointSolver {
         eprintln!(
             "point thermal update {update}: change {change:.3e} K, hottest {hottest:.1} K, \
              {} cycles, residual {:.3e}, relaxation factor {:.3}, largest change at node \
-             {:?} (column, row, layer)",
+             {:?} (column, row, layer), worst station {:.2e} K at {:?} (column, row)",
             self.cycles,
             last.map_or(f64::NAN, |r| r.residual),
             self.mg.relax_scale,
-            self.change_at
+            self.change_at,
+            self.station_residual_k,
+            self.station_at
         );
     }
 

@@ -100,7 +100,7 @@ pub enum PointError {
     /// `LineError::ThermalDiverged`): a numerical failure, with its history. `reason`:
     /// "stalled", "too many updates" (`tehl.point.max_thermal_updates`), "film over the
     /// temperature limit", "a station without a root" (the field stopped changing with a
-    /// station of the energy equation left at a residual above `tehl.tolerance_t_k`: try
+    /// station of the energy equation left at a residual above `tehl.point.tolerance_t_k`: try
     /// more layers, `tehl.film_layers`) or "heat budget not closed".
     #[error(
         "point TEHL temperature iteration diverged ({reason}) after {} updates at \

@@ -175,7 +175,7 @@ pub struct PointSolver {
     pub(super) cfg: TehlConfig,
     pub(super) mg: Multigrid,
     pub(super) nz: usize,
-    thermal: Thermal,
+    pub(super) thermal: Thermal,
     /// The outer temperature iteration's buffers over the rows y ≥ 0 (`film/coupling.rs`).
     pub(super) outer: Coupling,
     col: Column,
@@ -206,6 +206,8 @@ pub struct PointSolver {
     pub(super) station_residual_k: f64,
     /// Where the last temperature map changed most: column, row, layer (`TEHL_TRACE`).
     pub(super) change_at: [usize; 3],
+    /// The station (column, row) of `station_residual_k` (`TEHL_TRACE`).
+    pub(super) station_at: [usize; 2],
 }
 
 impl PointSolver {
@@ -221,7 +223,7 @@ impl PointSolver {
             mg,
             nz,
             thermal: Thermal::new(n, nz),
-            outer: Coupling::new(half, settings.anderson_depth),
+            outer: Coupling::new(half, settings.point.anderson_depth),
             col: Column::new(nz),
             rows: SweepFields::new(n, nz),
             qface: vec![0.0; n],
@@ -235,6 +237,7 @@ impl PointSolver {
             h00_best: 0.0,
             station_residual_k: 0.0,
             change_at: [0; 3],
+            station_at: [0; 2],
             ph: blank_physics(),
             ph_warm: blank_physics(),
             contact: PointContact {
@@ -311,14 +314,14 @@ impl PointSolver {
         let prm = CouplingParams {
             relaxation: cfg.thermal_relaxation,
             min_relaxation: MIN_RELAXATION,
-            tolerance_t_k: cfg.tolerance_t_k,
+            tolerance_t_k: pc.tolerance_t_k,
             max_temperature_k: cfg.max_temperature_k,
             budget: pc.max_thermal_updates,
             stall_updates: cfg.thermal_stall_updates,
             heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
             heat_floor: conduction_heat_floor(
                 lub,
-                cfg.tolerance_t_k,
+                pc.tolerance_t_k,
                 self.ph.hs * self.ph.h_ref,
                 4.0 * self.ph.a * self.a_y,
             ),
@@ -605,9 +608,10 @@ impl PointSolver {
             let t = &mut lv.temp[j * nx * nz..(j + 1) * nx * nz];
             let off = (j - ny / 2) * nx * nz;
             self.thermal.sweep(lub, &inp, t);
-            self.station_residual_k = self
-                .station_residual_k
-                .max(self.thermal.worst_station_residual_k());
+            if self.thermal.worst_station_residual_k() > self.station_residual_k {
+                self.station_residual_k = self.thermal.worst_station_residual_k();
+                self.station_at = [self.thermal.worst_station_node(), j];
+            }
             for (k, (a, b)) in t
                 .iter()
                 .zip(&self.outer.entry()[off..off + nx * nz])
