@@ -208,6 +208,11 @@ pub struct PointSolver {
     pub(super) change_at: [usize; 3],
     /// The station (column, row) of `station_residual_k` (`TEHL_TRACE`).
     pub(super) station_at: [usize; 2],
+    /// The solver on `tehl.fallback_film_layers` layers a thermal solve left with a station
+    /// without a root is repeated on (built at its first use: allocates then).
+    finer: Option<Box<PointSolver>>,
+    /// Whether the last solve's fields and history are the finer film's.
+    on_finer: bool,
 }
 
 impl PointSolver {
@@ -238,6 +243,8 @@ impl PointSolver {
             station_residual_k: 0.0,
             change_at: [0; 3],
             station_at: [0; 2],
+            finer: None,
+            on_finer: false,
             ph: blank_physics(),
             ph_warm: blank_physics(),
             contact: PointContact {
@@ -261,13 +268,59 @@ impl PointSolver {
     /// The convergence history of the last solve: one record per V-cycle (the FMG start's
     /// on each level, then the finest grid's).
     pub fn history(&self) -> &[CycleRecord] {
-        &self.mg.history
+        match (&self.finer, self.on_finer) {
+            (Some(f), true) => f.history(),
+            _ => &self.mg.history,
+        }
     }
 
     /// Solve contact `c`, its temperatures or (`Isothermal`) the film at T0: refused up
     /// front out of range (`check_range`); the direct solve, and when it fails numerically
-    /// the continuation in load from a lighter contact (`continuation`).
+    /// the continuation in load from a lighter contact (`continuation`); a thermal solve
+    /// that settles with a station of the energy equation left without a root is repeated on
+    /// `tehl.fallback_film_layers` layers (the line solver's finer film: a fold of the
+    /// discrete station, not of the energy balance, `film/station.rs`), whose fields
+    /// [`PointSolver::profiles`] and history then are.
     pub fn solve(
+        &mut self,
+        c: &PointContact,
+        lub: &Lubricant,
+        temperature: Temperature,
+    ) -> Result<PointSolution, PointError> {
+        self.on_finer = false;
+        let layers = self.cfg.fallback_film_layers;
+        match self.solve_direct(c, lub, temperature) {
+            Err(PointError::ThermalDiverged {
+                reason: "a station without a root",
+                ..
+            }) if layers > self.nz => self.solve_on_finer_film(c, lub, temperature, layers),
+            other => other,
+        }
+    }
+
+    /// [`PointSolver::solve`] on `layers` layers (the solver built at the first use).
+    fn solve_on_finer_film(
+        &mut self,
+        c: &PointContact,
+        lub: &Lubricant,
+        temperature: Temperature,
+        layers: usize,
+    ) -> Result<PointSolution, PointError> {
+        let cfg = TehlConfig {
+            film_layers: layers,
+            fallback_film_layers: 0,
+            ..self.cfg.clone()
+        };
+        let finer = self
+            .finer
+            .get_or_insert_with(|| Box::new(PointSolver::new(&cfg)));
+        let outcome = finer.solve(c, lub, temperature);
+        self.on_finer = outcome.is_ok();
+        outcome
+    }
+
+    /// The direct solve of [`PointSolver::solve`] on this solver's layers.
+    fn solve_direct(
         &mut self,
         c: &PointContact,
         lub: &Lubricant,
@@ -798,6 +851,9 @@ impl PointSolver {
 
     /// Copies of the last solve's fields in SI units (allocates).
     pub fn profiles(&self) -> PointProfiles {
+        if let (Some(f), true) = (&self.finer, self.on_finer) {
+            return f.profiles();
+        }
         let (ph, nz) = (self.ph, self.nz);
         let lv = self.mg.finest();
         let (nx, ny) = (lv.nx, lv.ny);
