@@ -20,6 +20,13 @@
 //! - ζ-fluxes: the mass flux through the layer interfaces from continuity on the same cells
 //!   (the small defect of the discrete flux spread over the layers so nothing leaves through
 //!   the walls), times the upwind temperature;
+//! - side leakage (a row y = const of a point contact, [`SweepInput::side_leakage`]): the
+//!   row's flux changes along x by the flow across the rows; that change leaves or enters
+//!   each layer in proportion to its cell at the layer's own temperature (the advective form,
+//!   exact on the centre line, where the cross flow vanishes), and the heat it carries counts
+//!   as convected. Spread over the layers as interface flux instead, the oil that left kept
+//!   its heat: a source c |ΔF| θ in every layer, which made the slow mid-film layers of a point
+//!   contact's inlet 20–90 K hot at 10 m/s (docs/tehl-point.md, "Robustness");
 //! - conduction across the film between the layers, conduction along x neglected;
 //! - inlet: oil enters the forward layers at T0; back-flow leaves the domain through the inlet
 //!   face carrying its heat (counted in the budget); outlet: a half cell, outflow;
@@ -543,5 +550,67 @@ mod tests {
             (flash2 / flash1 / 4.0 - 1.0).abs() < 0.05,
             "{flash1} {flash2}"
         );
+    }
+
+    /// A row whose flux falls along x (a film thinning at uniform speeds, as a point
+    /// contact's inlet row loses its side leakage) under uniform Couette heating: with the
+    /// side leakage the flow that leaves the row carries its heat (counted in the convected
+    /// heat), so the budget still closes to round-off and the film is cooler than when that
+    /// flow is spread over the layers keeping its heat (the line contact's march, where the
+    /// flux change is a discretisation defect).
+    #[test]
+    fn side_leakage_carries_its_heat_out_of_the_row() {
+        let cfg = LubricantConfig {
+            roelands_s0: 0.0,
+            expansion_per_k: 0.0,
+            ..LubricantConfig::default()
+        };
+        let l = Lubricant::new(&cfg, &SolidsConfig::default());
+        let (n, nz) = (61, 11);
+        let (u1, u2) = (5.1, 4.9);
+        let hv: Vec<f64> = (0..n)
+            .map(|i| 2e-6 - 1.5e-6 * i as f64 / (n - 1) as f64)
+            .collect();
+        let zero = vec![0.0; n];
+        let one = vec![1.0; n];
+        let mut uv = vec![0.0; n * nz];
+        for i in 0..n {
+            for k in 0..nz {
+                uv[i * nz + k] = u1 + (u2 - u1) * k as f64 / (nz - 1) as f64;
+            }
+        }
+        let rho = vec![870.0; n * nz];
+        let run = |side_leakage: bool| {
+            let inp = SweepInput {
+                dx_m: 2e-6,
+                h_m: &hv,
+                p_pa: &zero,
+                g_pa_per_m: &zero,
+                qp_kg_per_m_s: &zero,
+                u: &uv,
+                rho: &rho,
+                fill: &one,
+                first: 1,
+                u1,
+                u2,
+                a_m: 1e-4,
+                min_peclet: 1e-6,
+                ambient_surfaces: false,
+                law: Law::Newtonian,
+                side_leakage,
+            };
+            let mut th = Thermal::new(n, nz);
+            let mut t = vec![303.0; n * nz];
+            for _ in 0..3 {
+                th.sweep(&l, &inp, &mut t);
+            }
+            let b = th.budget(&l, &inp, &t);
+            (b, t.iter().fold(0.0f64, |m, &v| m.max(v)))
+        };
+        let (with, hot_with) = run(true);
+        let (without, hot_without) = run(false);
+        assert!(with.imbalance().abs() < 1e-9, "{with:?}");
+        assert!(without.imbalance().abs() < 1e-9, "{without:?}");
+        assert!(hot_with < hot_without, "{hot_with} {hot_without}");
     }
 }

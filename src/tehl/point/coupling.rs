@@ -62,7 +62,7 @@ impl CoupledFilm for PointSolver {
         let (cycles, updates, max) = (pc.thermal_cycles, pc.max_thermal_updates, pc.max_cycles);
         // at least one cycle: pressures left within their tolerance would otherwise stay
         // frozen while the temperatures settle for them, and the cycle that finally follows
-        // moves the field by more than `tolerance_t_k` again (module doc)
+        // moves the field by more than `tolerance_t_k` again (docs/tehl-point.md, "Robustness")
         let rec = match self.converge(lub, (1, cycles), change) {
             Ok(r) => r,
             Err(PointError::NotConverged { .. } | PointError::CyclesRefused { .. }) => {
