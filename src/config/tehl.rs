@@ -62,9 +62,10 @@ pub struct TehlConfig {
     /// (default 1000 K).
     pub max_temperature_k: f64,
     /// Layers across the film of the fallback a thermal solve uses when the direct one fails
-    /// (0: none; default 21; the point solver when its field settles with a station of the
-    /// energy equation left without a root). Where shear heating concentrates in a band a few
-    /// layers thick the default 11 layers can leave the outer iteration circling.
+    /// (0: none; default 21; the point solver when its temperature iteration diverges with a
+    /// station of the energy equation left without a root). Where shear heating concentrates
+    /// in a band a few layers thick the default 11 layers can leave the outer iteration
+    /// circling.
     pub fallback_film_layers: usize,
     /// The finer film that fails too is tried once more on 2n − 1 layers, and so on up to
     /// this many (default 81; `fallback_film_layers` or less: no further film). Measured: the

@@ -167,8 +167,8 @@ fn seeded_isothermal_draws_converge() {
     assert!(draws(34, 4, 129, false).is_empty());
 }
 
-/// 200 isothermal draws on the default grid. (Of the first 20 thermal draws of this seed 17
-/// converge, one is refused and two near-full-sliding ones above 2.2 GPa still fail:
+/// 200 isothermal draws on the default grid. (Of the first 20 thermal draws of this seed 18
+/// converge, one is refused and one, near-full sliding at 2.28 GPa, still fails:
 /// docs/tehl-point.md, "Robustness".)
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]

@@ -277,10 +277,10 @@ impl PointSolver {
     /// Solve contact `c`, its temperatures or (`Isothermal`) the film at T0: refused up
     /// front out of range (`check_range`); the direct solve, and when it fails numerically
     /// the continuation in load from a lighter contact (`continuation`); a thermal solve
-    /// that settles with a station of the energy equation left without a root is repeated on
-    /// `tehl.fallback_film_layers` layers (the line solver's finer film: a fold of the
-    /// discrete station, not of the energy balance, `film/station.rs`), whose fields
-    /// [`PointSolver::profiles`] and history then are.
+    /// that diverges with a station of the energy equation left without a root (settled so,
+    /// or not settling) is repeated on `tehl.fallback_film_layers` layers (the line solver's
+    /// finer film: a fold of the discrete station, not of the energy balance,
+    /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
     pub fn solve(
         &mut self,
         c: &PointContact,
@@ -289,11 +289,13 @@ impl PointSolver {
     ) -> Result<PointSolution, PointError> {
         self.on_finer = false;
         let layers = self.cfg.fallback_film_layers;
+        let tolerance = self.cfg.point.tolerance_t_k;
         match self.solve_direct(c, lub, temperature) {
             Err(PointError::ThermalDiverged {
-                reason: "a station without a root",
-                ..
-            }) if layers > self.nz => self.solve_on_finer_film(c, lub, temperature, layers),
+                station_residual_k, ..
+            }) if station_residual_k > tolerance && layers > self.nz => {
+                self.solve_on_finer_film(c, lub, temperature, layers)
+            }
             other => other,
         }
     }
