@@ -46,7 +46,7 @@ use crate::tehl::film::coupling::{self, Coupling, CouplingParams};
 use crate::tehl::film::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use crate::tehl::film::flow::{NodeState, SweepContact, SweepFields, SweepInput};
 use crate::tehl::film::rheology::{Column, Law};
-use crate::tehl::film::thermal::Thermal;
+use crate::tehl::film::thermal::{conduction_heat_floor, Thermal};
 use crate::tehl::film::{HeatBudget, Lubricant, PointContact, Temperature};
 use serde::Serialize;
 
@@ -178,7 +178,7 @@ pub struct PointSolver {
     pub(super) cfg: TehlConfig,
     pub(super) mg: Multigrid,
     pub(super) nz: usize,
-    thermal: Thermal,
+    pub(super) thermal: Thermal,
     /// The outer temperature iteration's buffers over the rows y ≥ 0 (`film/coupling.rs`).
     pub(super) outer: Coupling,
     col: Column,
@@ -209,6 +209,13 @@ pub struct PointSolver {
     pub(super) station_residual_k: f64,
     /// Where the last temperature map changed most: column, row, layer (`TEHL_TRACE`).
     pub(super) change_at: [usize; 3],
+    /// The station (column, row) of `station_residual_k` (`TEHL_TRACE`).
+    pub(super) station_at: [usize; 2],
+    /// The solver on `tehl.fallback_film_layers` layers a thermal solve left with a station
+    /// without a root is repeated on (built at its first use: allocates then).
+    finer: Option<Box<PointSolver>>,
+    /// Whether the last solve's fields and history are the finer film's.
+    on_finer: bool,
 }
 
 impl PointSolver {
@@ -224,7 +231,7 @@ impl PointSolver {
             mg,
             nz,
             thermal: Thermal::new(n, nz),
-            outer: Coupling::new(half, settings.anderson_depth),
+            outer: Coupling::new(half, settings.point.anderson_depth),
             col: Column::new(nz),
             rows: SweepFields::new(n, nz),
             qface: vec![0.0; n],
@@ -238,6 +245,9 @@ impl PointSolver {
             h00_best: 0.0,
             station_residual_k: 0.0,
             change_at: [0; 3],
+            station_at: [0; 2],
+            finer: None,
+            on_finer: false,
             ph: blank_physics(),
             ph_warm: blank_physics(),
             contact: PointContact {
@@ -261,13 +271,61 @@ impl PointSolver {
     /// The convergence history of the last solve: one record per V-cycle (the FMG start's
     /// on each level, then the finest grid's).
     pub fn history(&self) -> &[CycleRecord] {
-        &self.mg.history
+        match (&self.finer, self.on_finer) {
+            (Some(f), true) => f.history(),
+            _ => &self.mg.history,
+        }
     }
 
     /// Solve contact `c`, its temperatures or (`Isothermal`) the film at T0: refused up
     /// front out of range (`check_range`); the direct solve, and when it fails numerically
-    /// the continuation in load from a lighter contact (`continuation`).
+    /// the continuation in load from a lighter contact (`continuation`); a thermal solve
+    /// that diverges with a station of the energy equation left without a root (settled so,
+    /// or not settling) is repeated on `tehl.fallback_film_layers` layers (the line solver's
+    /// finer film: a fold of the discrete station, not of the energy balance,
+    /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
     pub fn solve(
+        &mut self,
+        c: &PointContact,
+        lub: &Lubricant,
+        temperature: Temperature,
+    ) -> Result<PointSolution, PointError> {
+        self.on_finer = false;
+        let layers = self.cfg.fallback_film_layers;
+        let tolerance = self.cfg.point.tolerance_t_k;
+        match self.solve_direct(c, lub, temperature) {
+            Err(PointError::ThermalDiverged {
+                station_residual_k, ..
+            }) if station_residual_k > tolerance && layers > self.nz => {
+                self.solve_on_finer_film(c, lub, temperature, layers)
+            }
+            other => other,
+        }
+    }
+
+    /// [`PointSolver::solve`] on `layers` layers (the solver built at the first use).
+    fn solve_on_finer_film(
+        &mut self,
+        c: &PointContact,
+        lub: &Lubricant,
+        temperature: Temperature,
+        layers: usize,
+    ) -> Result<PointSolution, PointError> {
+        let cfg = TehlConfig {
+            film_layers: layers,
+            fallback_film_layers: 0,
+            ..self.cfg.clone()
+        };
+        let finer = self
+            .finer
+            .get_or_insert_with(|| Box::new(PointSolver::new(&cfg)));
+        let outcome = finer.solve(c, lub, temperature);
+        self.on_finer = outcome.is_ok();
+        outcome
+    }
+
+    /// The direct solve of [`PointSolver::solve`] on this solver's layers.
+    fn solve_direct(
         &mut self,
         c: &PointContact,
         lub: &Lubricant,
@@ -316,7 +374,7 @@ impl PointSolver {
         self.prepare(c, lub)?;
         self.mg.reset_relaxation();
         self.start(lub)?;
-        self.converge(lub, self.cfg.point.max_cycles, 0.0)?;
+        self.converge(lub, (0, self.cfg.point.max_cycles), 0.0)?;
         Ok(())
     }
 
@@ -336,11 +394,17 @@ impl PointSolver {
         let prm = CouplingParams {
             relaxation: cfg.thermal_relaxation,
             min_relaxation: MIN_RELAXATION,
-            tolerance_t_k: cfg.tolerance_t_k,
+            tolerance_t_k: pc.tolerance_t_k,
             max_temperature_k: cfg.max_temperature_k,
             budget: pc.max_thermal_updates,
             stall_updates: cfg.thermal_stall_updates,
             heat_budget_tolerance: HEAT_BUDGET_TOLERANCE,
+            heat_floor: conduction_heat_floor(
+                lub,
+                pc.tolerance_t_k,
+                self.ph.hs * self.ph.h_ref,
+                4.0 * self.ph.a * self.a_y,
+            ),
         };
         coupling::iterate(self, lub, &prm, true)
     }
@@ -451,20 +515,20 @@ impl PointSolver {
         let _ = lub;
     }
 
-    /// Guarded V-cycles on the finest grid until converged, at most `max` (counted in
-    /// `cycles`); `dt` is the last temperature change, for the error.
+    /// Guarded V-cycles on the finest grid until converged, at least `min` and at most `max`
+    /// (counted in `cycles`); `dt` is the last temperature change, for the error.
     pub(super) fn converge(
         &mut self,
         lub: &Lubricant,
-        max: usize,
+        (min, max): (usize, usize),
         dt: f64,
     ) -> Result<CycleRecord, PointError> {
         let top = self.mg.levels.len() - 1;
         let mut rec = self.mg.measure(top, lub, &self.ph);
         self.mg.clear_best();
         let cap = self.cfg.point.load_step.then_some(LOAD_STEP_CAP);
-        for _ in 0..max {
-            if self.is_converged(&rec) {
+        for done in 0..max {
+            if done >= min && self.is_converged(&rec) {
                 break;
             }
             rec = match self.mg.guarded_cycle(top, lub, &self.ph, rec.residual, cap) {
@@ -569,7 +633,7 @@ impl PointSolver {
         let target = self.h_c_warm / old.h_ref * ph.h_ref;
         lv.h00 = target - central_value(lv, &ph, &lv.h);
         self.mg.clear_window();
-        self.converge(lub, self.cfg.point.max_cycles, 0.0)?;
+        self.converge(lub, (0, self.cfg.point.max_cycles), 0.0)?;
         Ok(())
     }
 
@@ -625,9 +689,10 @@ impl PointSolver {
             let t = &mut lv.temp[j * nx * nz..(j + 1) * nx * nz];
             let off = (j - ny / 2) * nx * nz;
             self.thermal.sweep(lub, &inp, t);
-            self.station_residual_k = self
-                .station_residual_k
-                .max(self.thermal.worst_station_residual_k());
+            if self.thermal.worst_station_residual_k() > self.station_residual_k {
+                self.station_residual_k = self.thermal.worst_station_residual_k();
+                self.station_at = [self.thermal.worst_station_node(), j];
+            }
             for (k, (a, b)) in t
                 .iter()
                 .zip(&self.outer.entry()[off..off + nx * nz])
@@ -815,6 +880,9 @@ impl PointSolver {
 
     /// Copies of the last solve's fields in SI units (allocates).
     pub fn profiles(&self) -> PointProfiles {
+        if let (Some(f), true) = (&self.finer, self.on_finer) {
+            return f.profiles();
+        }
         let (ph, nz) = (self.ph, self.nz);
         let lv = self.mg.finest();
         let (nx, ny) = (lv.nx, lv.ny);
@@ -942,7 +1010,9 @@ fn sweep_contact(ph: &Physics) -> SweepContact {
 /// the second node on (oil enters at T0), the gap filled, the surfaces as
 /// `tehl.solid_temperature`.
 fn row_input<'a>(r: &'a SweepFields, ph: &Physics, hx: f64, cfg: &TehlConfig) -> SweepInput<'a> {
-    r.input(1, ph.a * hx, &sweep_contact(ph), cfg)
+    let mut inp = r.input(1, ph.a * hx, &sweep_contact(ph), cfg);
+    inp.side_leakage = true;
+    inp
 }
 
 /// Reject contacts the solver cannot treat.
