@@ -240,28 +240,29 @@ const D7: [(usize, f64); 12] = [
     (15, D716),
 ];
 
-/// DOP853: twelve stages (summed from zero, as its code was written), the 8th-order solution,
-/// and the continuous extension's three stages and four rows of d beyond the shared four.
+/// DOP853: twelve stages (each sum from its first product, the further terms fused), the
+/// 8th-order solution, and the continuous extension's three stages and four rows of d beyond
+/// the shared four.
 const TABLEAU: Tableau = Tableau {
     order: 8,
     c: &[C2, C3, C4, C5, C6, C7, C8, C9, C10, C11, 1.0],
     a: &[
-        Row::new(Sum::FromZero, &[(0, A21)]),
-        Row::new(Sum::FromZero, &[(0, A31), (1, A32)]),
-        Row::new(Sum::FromZero, &[(0, A41), (2, A43)]),
-        Row::new(Sum::FromZero, &[(0, A51), (2, A53), (3, A54)]),
-        Row::new(Sum::FromZero, &[(0, A61), (3, A64), (4, A65)]),
-        Row::new(Sum::FromZero, &[(0, A71), (3, A74), (4, A75), (5, A76)]),
+        Row::new(Sum::Terms, &[(0, A21)]),
+        Row::new(Sum::Terms, &[(0, A31), (1, A32)]),
+        Row::new(Sum::Terms, &[(0, A41), (2, A43)]),
+        Row::new(Sum::Terms, &[(0, A51), (2, A53), (3, A54)]),
+        Row::new(Sum::Terms, &[(0, A61), (3, A64), (4, A65)]),
+        Row::new(Sum::Terms, &[(0, A71), (3, A74), (4, A75), (5, A76)]),
         Row::new(
-            Sum::FromZero,
+            Sum::Terms,
             &[(0, A81), (3, A84), (4, A85), (5, A86), (6, A87)],
         ),
         Row::new(
-            Sum::FromZero,
+            Sum::Terms,
             &[(0, A91), (3, A94), (4, A95), (5, A96), (6, A97), (7, A98)],
         ),
         Row::new(
-            Sum::FromZero,
+            Sum::Terms,
             &[
                 (0, A101),
                 (3, A104),
@@ -273,7 +274,7 @@ const TABLEAU: Tableau = Tableau {
             ],
         ),
         Row::new(
-            Sum::FromZero,
+            Sum::Terms,
             &[
                 (0, A111),
                 (3, A114),
@@ -286,7 +287,7 @@ const TABLEAU: Tableau = Tableau {
             ],
         ),
         Row::new(
-            Sum::FromZero,
+            Sum::Terms,
             &[
                 (0, A121),
                 (3, A124),
@@ -318,7 +319,7 @@ const TABLEAU: Tableau = Tableau {
         (
             C14,
             Row::new(
-                Sum::FromZero,
+                Sum::Terms,
                 &[
                     (0, A141),
                     (6, A147),
@@ -334,7 +335,7 @@ const TABLEAU: Tableau = Tableau {
         (
             C15,
             Row::new(
-                Sum::FromZero,
+                Sum::Terms,
                 &[
                     (0, A151),
                     (5, A156),
@@ -350,7 +351,7 @@ const TABLEAU: Tableau = Tableau {
         (
             C16,
             Row::new(
-                Sum::FromZero,
+                Sum::Terms,
                 &[
                     (0, A161),
                     (5, A166),
@@ -365,10 +366,10 @@ const TABLEAU: Tableau = Tableau {
         ),
     ],
     dense_rows: &[
-        Row::new(Sum::FromZero, &D4),
-        Row::new(Sum::FromZero, &D5),
-        Row::new(Sum::FromZero, &D6),
-        Row::new(Sum::FromZero, &D7),
+        Row::new(Sum::Terms, &D4),
+        Row::new(Sum::Terms, &D5),
+        Row::new(Sum::Terms, &D6),
+        Row::new(Sum::Terms, &D7),
     ],
 };
 
@@ -382,8 +383,10 @@ impl Pair for Dop853 {
     /// DOP853's error norm: the 5th-order estimate, its norm divided by that of the blend
     /// with the 3rd-order one (from the 8th-order slope), err5 / √(err5 + 0.01 err3). Each
     /// component is scaled by atol + rtol·max(|x|, |x_new|). Both estimates in one pass, the
-    /// scaled terms four components at a time (one AVX register, divisions included), their
-    /// squares then added one component after the other as Hairer's loop adds them.
+    /// scaled terms four components at a time (one AVX register, divisions included), each
+    /// estimate's terms and the scale by fused multiply-adds (`f64::mul_add`, in Hairer's
+    /// order), the squares then added one component after the other as Hairer's loop adds
+    /// them.
     #[inline(always)]
     fn error_norm<const N: usize>(
         k: &[[f64; N]; SLOTS],
@@ -434,16 +437,23 @@ fn scaled_squares<const N: usize, const L: usize>(
     let (mut t3, mut t5) = ([0.0; L], [0.0; L]);
     for l in 0..L {
         let i = c + l;
-        let sk = norm.atol + norm.rtol * x[i].abs().max(x_new[i].abs());
-        let e3 = slope[i] - BHH1 * k[0][i] - BHH2 * k[8][i] - BHH3 * k[11][i];
-        let e5 = ER1 * k[0][i]
-            + ER6 * k[5][i]
-            + ER7 * k[6][i]
-            + ER8 * k[7][i]
-            + ER9 * k[8][i]
-            + ER10 * k[9][i]
-            + ER11 * k[10][i]
-            + ER12 * k[11][i];
+        let sk = norm.rtol.mul_add(x[i].abs().max(x_new[i].abs()), norm.atol);
+        let e3 = (-BHH3).mul_add(
+            k[11][i],
+            (-BHH2).mul_add(k[8][i], (-BHH1).mul_add(k[0][i], slope[i])),
+        );
+        let mut e5 = ER1 * k[0][i];
+        for (j, er) in [
+            (5, ER6),
+            (6, ER7),
+            (7, ER8),
+            (8, ER9),
+            (9, ER10),
+            (10, ER11),
+            (11, ER12),
+        ] {
+            e5 = er.mul_add(k[j][i], e5);
+        }
         let (q3, q5) = (e3 / sk, e5 / sk);
         t3[l] = q3 * q3;
         t5[l] = q5 * q5;

@@ -273,12 +273,13 @@ impl<const N: usize> Integrator<N> {
         self.step_here(sys)
     }
 
-    /// [`Self::step`] compiled for AVX2 (x86-64-v3 less MOVBE; 256-bit registers: four
-    /// components of a stage's sum per instruction, where SSE2 holds two). The same
-    /// operations in the same order: FMA is enabled (the other instructions of that level
-    /// come with it) but the compiler contracts no multiply and add into a fused one, so the
-    /// results are bit for bit those of the portable code. Measured against the plain AVX
-    /// build: 3–4% less time per step (docs/dynamics.md).
+    /// [`Self::step`] compiled for AVX2 and FMA (x86-64-v3 less MOVBE; 256-bit registers:
+    /// four components of a stage's sum per instruction, where SSE2 holds two). The same
+    /// operations in the same order: the stage sums and the error norm are written with
+    /// `f64::mul_add`, one instruction (`vfmadd`) here and a correctly rounded library call in
+    /// the portable build (slow: about ten times the step's time there), so the results are
+    /// bit for bit those of the portable code; the compiler contracts no other multiply and
+    /// add. Measured: docs/dynamics.md, "Third round".
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,bmi1,bmi2")]
     fn step_avx<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {

@@ -5,6 +5,10 @@
 //! ([`dense_coefficients`]) and its evaluation ([`interpolate`]). The two pairs' tableaux are
 //! those of [`super::dp5::Dp5`] and [`super::dop853::Dop853`].
 //!
+//! Every multiply-add of a stage sum, of y = x + h Σ a kᵢ and of the continuous extension's
+//! coefficients is fused (`f64::mul_add`: one rounding, the same result on every CPU; one
+//! instruction in the driver's AVX2 build, a library call in the portable one).
+//!
 //! Stage slots: stage j (from 1) is slot j − 1; the derivative at the step's end (the next
 //! step's first stage, FSAL) is the slot after the last stage; the extra stages of the
 //! continuous extension follow it.
@@ -22,17 +26,14 @@ pub const MAX_STAGES: usize = 12;
 /// The most rows of a continuous extension (DOP853's 8).
 pub const CONT_ROWS: usize = 8;
 
-/// How a row's sum is formed: each pair's order of operations as its code had it, kept so
-/// that the results are bit for bit those of before the pairs shared a driver.
+/// How a row's sum is formed: each pair's first operation as its code had it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Sum {
     /// (h a₁) k₁: one term, h times the coefficient first (DOPRI5's second stage).
     Scaled,
-    /// a₁k₁ + a₂k₂ + …, the products added left to right.
+    /// a₁k₁ + a₂k₂ + …, the first product then each further term by one fused multiply-add
+    /// (`f64::mul_add`), left to right.
     Terms,
-    /// 0 + a₁k₁ + a₂k₂ + …: DOP853's rows; equal to [`Sum::Terms`] but for the sign of a zero
-    /// sum.
-    FromZero,
 }
 
 /// One row of coefficients: (stage slot, coefficient) of its nonzero terms, in the order they
@@ -137,19 +138,13 @@ fn lanes_sum<const N: usize, const L: usize>(
     let (j, a) = *first;
     let kj = &k[j][c..c + L];
     let mut acc = [0.0; L];
-    if row.sum == Sum::FromZero {
-        for l in 0..L {
-            acc[l] = 0.0 + a * kj[l];
-        }
-    } else {
-        for l in 0..L {
-            acc[l] = a * kj[l];
-        }
+    for l in 0..L {
+        acc[l] = a * kj[l];
     }
     for &(j, a) in rest {
         let kj = &k[j][c..c + L];
         for l in 0..L {
-            acc[l] += a * kj[l];
+            acc[l] = a.mul_add(kj[l], acc[l]);
         }
     }
     acc
@@ -184,7 +179,7 @@ pub fn combine<const N: usize>(
         let (j, a) = row.terms[0];
         let (kj, ha) = (&k[j], h * a);
         for i in 0..N {
-            y[i] = x[i] + ha * kj[i];
+            y[i] = ha.mul_add(kj[i], x[i]);
         }
         return;
     }
@@ -192,14 +187,14 @@ pub fn combine<const N: usize>(
     while c + LANES <= N {
         let acc = lanes_sum::<N, LANES>(k, row, c);
         for l in 0..LANES {
-            y[c + l] = x[c + l] + h * acc[l];
+            y[c + l] = h.mul_add(acc[l], x[c + l]);
         }
         sum[c..c + LANES].copy_from_slice(&acc);
         c += LANES;
     }
     while c < N {
         let v = lanes_sum::<N, 1>(k, row, c)[0];
-        y[c] = x[c] + h * v;
+        y[c] = h.mul_add(v, x[c]);
         sum[c] = v;
         c += 1;
     }
@@ -239,11 +234,11 @@ pub fn dense_coefficients<S: System<N>, const N: usize>(
     }
     for i in 0..N {
         let ydiff = x1[i] - x0[i];
-        let bspl = h * k[0][i] - ydiff;
+        let bspl = h.mul_add(k[0][i], -ydiff);
         cont[0][i] = x0[i];
         cont[1][i] = ydiff;
         cont[2][i] = bspl;
-        cont[3][i] = ydiff - h * k[end][i] - bspl;
+        cont[3][i] = (-h).mul_add(k[end][i], ydiff) - bspl;
     }
     for (r, row) in tab.dense_rows.iter().enumerate() {
         row_sum(k, row, &mut sum);
