@@ -1,6 +1,7 @@
-//! The step-size controllers of the two Runge–Kutta pairs of model §9, each exactly as its
-//! pair's code has it (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4): DOPRI5's PI
-//! control for [`super::dp5`], DOP853's for [`super::dop853`]. The driver
+//! The step-size controllers of the two Runge–Kutta pairs of model §9, each as its pair's
+//! code has it (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4): DOPRI5's PI control for
+//! [`super::dp5`], DOP853's for [`super::dop853`] (its err^(1/8) by three square roots
+//! instead of `pow`, equal to an ulp or two; Hairer's published counts unchanged). The driver
 //! ([`super::integrator`]) asks one for the next step after an accepted or a rejected trial.
 
 /// DOPRI5's defaults: β = 0.04, safety 0.9, factor limits [0.2, 10].
@@ -12,14 +13,13 @@ mod dopri5 {
     pub const FAC_MAX: f64 = 10.0;
 }
 
-/// DOP853's: no PI memory (β = 0), safety 0.9, the new step within [h/3.003, 6h], and no
-/// growth right after a rejection. Measured on the seed gear model at Ω = 1.2 (50 periods,
+/// DOP853's: exponent 1/8 ([`eighth_root`]), no PI memory (β = 0), safety 0.9, the new step
+/// within [h/3.003, 6h], and no growth right after a rejection. Measured on the seed gear model at Ω = 1.2 (50 periods,
 /// Poincaré error against rtol 1e-13), a PI term (β = 0.04, 0.08) cuts the rejections from
 /// about a quarter of the steps to a tenth but needs as many steps in all for the same
 /// accuracy (1e-8: 18.2 with β = 0, 18.0 and 17.2 with 0.04 and 0.08), so Hairer's
 /// controller is kept, with its published counts.
 mod dop853 {
-    pub const EXPO1: f64 = 1.0 / 8.0;
     pub const SAFE: f64 = 0.9;
     pub const FAC1: f64 = 0.333;
     pub const FAC2: f64 = 6.0;
@@ -69,7 +69,7 @@ impl Control {
             }
             Control::Hairer { reject } => {
                 use dop853::*;
-                let fac = (err.powf(EXPO1) / SAFE).clamp(1.0 / FAC2, 1.0 / FAC1);
+                let fac = (eighth_root(err) / SAFE).clamp(1.0 / FAC2, 1.0 / FAC1);
                 let mut h_new = (h / fac).min(h_max);
                 if *reject {
                     h_new = h_new.min(h);
@@ -96,8 +96,16 @@ impl Control {
             }
             Control::Hairer { .. } => {
                 use dop853::*;
-                h / (1.0 / FAC1).min(err.powf(EXPO1) / SAFE)
+                h / (1.0 / FAC1).min(eighth_root(err) / SAFE)
             }
         }
     }
+}
+
+/// err^(1/8) for DOP853's controller by three square roots (one instruction each; `powf` is a
+/// library call of about 125 instructions on a trial's critical path, the next step's size
+/// waiting on it). Within an ulp or two of `powf(err, 0.125)`.
+#[inline]
+fn eighth_root(err: f64) -> f64 {
+    err.sqrt().sqrt().sqrt()
 }
