@@ -27,8 +27,8 @@ use super::events::{
 };
 use super::system::{Forcing, Piece, System, ANY_PIECE};
 use super::tableau::{
-    combine, dense_coefficients, interpolate, Norm, Pair, Span, Tableau, CONT_ROWS, MAX_STAGES,
-    SLOTS,
+    combine, dense_coefficients, interpolate, stage_state, Norm, Pair, Span, Tableau, CONT_ROWS,
+    MAX_STAGES, SLOTS,
 };
 use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 pub use crate::config::IntegratorMethod as Method;
@@ -644,17 +644,17 @@ struct Trial<'a, S, const N: usize> {
 }
 
 impl<S: System<N>, const N: usize> Trial<'_, S, N> {
-    /// Stage J (J ≥ 2) of pair P, if P has it: its state from the stages before it, its
-    /// derivative into slot J − 1. J is a constant, so is the stage's row: its sum is
-    /// unrolled, the partial sums in registers.
+    /// Stage J (J ≥ 2) of pair P, if P has it: its state from the stages before it
+    /// ([`stage_state`]), its derivative into slot J − 1. J is a constant, so is the stage's
+    /// row: its sum is unrolled, the partial sums in registers.
     #[inline(always)]
     fn stage<P: Pair, const J: usize>(&self, k: &mut [[f64; N]; SLOTS]) {
         let tab = &P::TABLEAU;
         if J > tab.stages() {
             return;
         }
-        let (mut sum, mut y) = ([0.0; N], [0.0; N]);
-        combine(self.x, self.h, k, &tab.a[J - 2], &mut sum, &mut y);
+        let mut y = [0.0; N];
+        stage_state(self.x, self.h, k, &tab.a[J - 2], &mut y);
         let t = self.t + tab.c[J - 2] * self.h;
         self.sys
             .rhs_on(t, &self.fc[J - 2], self.piece, &y, &mut k[J - 1]);

@@ -165,6 +165,49 @@ pub fn row_sum<const N: usize>(k: &[[f64; N]; SLOTS], row: &Row, sum: &mut [f64;
     }
 }
 
+/// A stage's state y = x + Σ (h aᵢ) kᵢ of `row`: from x, each term by one fused
+/// multiply-add in the row's order (the sum Σ a kᵢ itself is not formed). The newest stage
+/// is a row's last term, so one multiply-add lies between its derivative and the next
+/// stage's state (x + h Σ a kᵢ has two).
+#[inline(always)]
+pub fn stage_state<const N: usize>(
+    x: &[f64; N],
+    h: f64,
+    k: &[[f64; N]; SLOTS],
+    row: &Row,
+    y: &mut [f64; N],
+) {
+    let mut c = 0;
+    while c + LANES <= N {
+        y[c..c + LANES].copy_from_slice(&lanes_state::<N, LANES>(x, h, k, row, c));
+        c += LANES;
+    }
+    while c < N {
+        y[c] = lanes_state::<N, 1>(x, h, k, row, c)[0];
+        c += 1;
+    }
+}
+
+/// [`stage_state`] over components `c..c + L`.
+#[inline(always)]
+fn lanes_state<const N: usize, const L: usize>(
+    x: &[f64; N],
+    h: f64,
+    k: &[[f64; N]; SLOTS],
+    row: &Row,
+    c: usize,
+) -> [f64; L] {
+    let mut acc = [0.0; L];
+    acc.copy_from_slice(&x[c..c + L]);
+    for &(j, a) in row.terms {
+        let (kj, ha) = (&k[j][c..c + L], h * a);
+        for l in 0..L {
+            acc[l] = ha.mul_add(kj[l], acc[l]);
+        }
+    }
+    acc
+}
+
 /// y = x + h Σ a kᵢ of `row`; `sum` is left holding Σ a kᵢ (but for [`Sum::Scaled`]).
 #[inline(always)]
 pub fn combine<const N: usize>(
@@ -228,7 +271,7 @@ pub fn dense_coefficients<S: System<N>, const N: usize>(
     let end = tab.stages();
     let (mut sum, mut y) = ([0.0; N], [0.0; N]);
     for (e, (c, row)) in tab.dense_stages.iter().enumerate() {
-        combine(x0, h, k, row, &mut sum, &mut y);
+        stage_state(x0, h, k, row, &mut y);
         let t = t0 + c * h;
         sys.rhs_on(t, &sys.forcing(t), piece, &y, &mut k[end + 1 + e]);
     }
