@@ -119,6 +119,8 @@ pub struct ForcingTable {
     per_radian: f64,
     /// Index of the last piece.
     last: usize,
+    /// Pieces over one period, as a float.
+    span: f64,
     /// Per piece, per power of the local variable s ∈ [−1, 1]: the pairs [k̄, ḡ] and
     /// [cos, sin].
     coef: Vec<[[Pair; 2]; COEFFS]>,
@@ -173,6 +175,7 @@ impl ForcingTable {
         ForcingTable {
             per_radian: intervals as f64 / TAU,
             last: intervals - 1,
+            span: intervals as f64,
             coef,
         }
     }
@@ -186,6 +189,18 @@ impl ForcingTable {
     /// period).
     #[inline(always)]
     pub fn at(&self, theta: f64) -> Excitation {
+        self.at_coordinate(self.coordinate(theta))
+    }
+
+    /// Pieces per radian: a phase step dθ moves the [`Self::coordinate`] by dθ times this.
+    pub fn per_radian(&self) -> f64 {
+        self.per_radian
+    }
+
+    /// Phase θ reduced to one period and measured in pieces: in [0, intervals) (to a
+    /// rounding either side), what [`Self::at_coordinate`] reads.
+    #[inline(always)]
+    pub fn coordinate(&self, theta: f64) -> f64 {
         // floor(θ/2π) by a cast (baseline x86-64 has no rounding instruction, and `floor` is
         // a library call).
         let u = theta * (1.0 / TAU);
@@ -194,7 +209,16 @@ impl ForcingTable {
             turns -= 1.0;
         }
         let r = (theta - turns * TAU_HI) - turns * TAU_LO;
-        let x = r * self.per_radian;
+        r * self.per_radian
+    }
+
+    /// The forcing at coordinate x ∈ [0, 2·intervals) ([`Self::coordinate`] plus less than a
+    /// period: the second period is wrapped onto the first), so that the stage phases of a
+    /// step are its start's coordinate plus multiples of the step's, without a reduction
+    /// each.
+    #[inline(always)]
+    pub fn at_coordinate(&self, x: f64) -> Excitation {
+        let x = if x >= self.span { x - self.span } else { x };
         // a reduced phase a rounding below 0 takes the first piece
         let i = truncate(x).clamp(0, self.last as i64) as usize;
         let s = 2.0 * (x - i as f64) - 1.0;

@@ -167,9 +167,7 @@ impl<'a> TrialParts<'a> {
         let (t, h) = (self.t, self.h);
         match part {
             Part::Forcing => {
-                for (j, c) in tab.c.iter().enumerate() {
-                    self.fc[j] = System::<20>::forcing(self.sys, t + c * h);
-                }
+                System::<20>::forcing_stages(self.sys, t, h, tab.c, &mut self.fc);
                 self.fc[tab.c.len() - 1][0]
             }
             Part::Rhs => {

@@ -493,9 +493,7 @@ impl<const N: usize> Integrator<N> {
         let tab = &P::TABLEAU;
         let stages = tab.stages();
         let mut fc = [[0.0; 4]; MAX_STAGES - 1];
-        for j in 0..tab.c.len() {
-            fc[j] = sys.forcing(self.t + tab.c[j] * h);
-        }
+        sys.forcing_stages(self.t, h, tab.c, &mut fc);
         self.forcing_end = fc[stages - 2];
         let tr = Trial {
             sys,

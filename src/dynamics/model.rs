@@ -302,6 +302,28 @@ impl Forced<'_> {
         self.model.table.at(self.omega * tau)
     }
 
+    /// The forcing at the stage times t + cⱼ h of a step ([`System::forcing_stages`]): the
+    /// table coordinate of t once, each stage's that plus cⱼ times the step's (one multiply-add
+    /// instead of an argument reduction, off the chain from the step size to the first
+    /// stage); a node cⱼ = 1 by [`Self::excitation`] at t + h itself, so that the end of a
+    /// step has the forcing the next step's start has. A step longer than a period (never
+    /// at any useful tolerance) takes every node directly.
+    #[inline(always)]
+    pub fn excitation_stages(&self, t: f64, h: f64, c: &[f64], out: &mut [Forcing]) {
+        let table = &self.model.table;
+        let dx = self.omega * h * table.per_radian();
+        let direct = dx.is_nan() || dx.abs() >= table.intervals() as f64;
+        let x0 = table.coordinate(self.omega * t);
+        for (o, &c) in out.iter_mut().zip(c) {
+            *o = if c == 1.0 || direct {
+                self.excitation(t + c * h)
+            } else {
+                table.at_coordinate(c.mul_add(dx, x0))
+            }
+            .to_array();
+        }
+    }
+
     /// State + tangent derivative (as [`System::rhs`] for 20 components) with the forcing
     /// `e` at the evaluation time given: for loops that tabulate the forcing themselves.
     #[inline(always)]
@@ -370,6 +392,11 @@ macro_rules! forced_system {
             #[inline(always)]
             fn forcing(&self, t: f64) -> Forcing {
                 self.excitation(t).to_array()
+            }
+
+            #[inline(always)]
+            fn forcing_stages(&self, t: f64, h: f64, c: &[f64], out: &mut [Forcing]) {
+                self.excitation_stages(t, h, c, out);
             }
 
             #[inline(always)]

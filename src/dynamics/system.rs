@@ -44,6 +44,16 @@ pub trait System<const N: usize> {
         [0.0; 4]
     }
 
+    /// The forcing of a step's stages, at t + cⱼ h for the nodes `c` into `out` (as many as
+    /// `c`): by default [`System::forcing`] at each; a system may make them from the step's
+    /// start and size (the gear model: one argument reduction per step, not per stage).
+    #[inline(always)]
+    fn forcing_stages(&self, t: f64, h: f64, c: &[f64], out: &mut [Forcing]) {
+        for (o, &c) in out.iter_mut().zip(c) {
+            *o = self.forcing(t + c * h);
+        }
+    }
+
     /// f(t, x) into `dx` with `forcing` = [`System::forcing`]`(t)` made beforehand.
     #[inline(always)]
     fn rhs_forced(&self, t: f64, _forcing: &Forcing, x: &[f64; N], dx: &mut [f64; N]) {
