@@ -11,7 +11,7 @@
 //! tests: two nearby trajectories, their separation renormalised the same way.
 
 use super::integrator::{Integrator, Method};
-use super::system::System;
+use super::system::{Forcing, System};
 use super::tolerances::{IntegrationError, Tolerances};
 
 /// A finished estimate.
@@ -153,19 +153,45 @@ pub fn tangent_lle<S: System<M>, const M: usize>(
     Ok(acc.finish(schedule.blocks))
 }
 
-/// A system and a companion copy of it side by side: components 0..N and N..2N = M.
+/// A system and a companion copy of it side by side: components 0..N and N..2N = M. The
+/// forcing is the system's own, made as it makes it ([`System::forcing_stages`]) and shared by
+/// both copies, so that the reference copy's steps are those of the system alone (and of
+/// [`tangent_lle`]'s) bit for bit.
 struct Pair<'a, S, const N: usize>(&'a S);
 
-impl<S: System<N>, const N: usize, const M: usize> System<M> for Pair<'_, S, N> {
-    fn rhs(&self, t: f64, x: &[f64; M], dx: &mut [f64; M]) {
+impl<S: System<N>, const N: usize> Pair<'_, S, N> {
+    /// `f` of each copy of x into dx.
+    #[inline(always)]
+    fn both<const M: usize>(x: &[f64; M], dx: &mut [f64; M], f: impl Fn(&[f64; N], &mut [f64; N])) {
         let (mut a, mut b) = ([0.0; N], [0.0; N]);
         a.copy_from_slice(&x[..N]);
         b.copy_from_slice(&x[N..]);
         let (mut da, mut db) = ([0.0; N], [0.0; N]);
-        self.0.rhs(t, &a, &mut da);
-        self.0.rhs(t, &b, &mut db);
+        f(&a, &mut da);
+        f(&b, &mut db);
         dx[..N].copy_from_slice(&da);
         dx[N..].copy_from_slice(&db);
+    }
+}
+
+impl<S: System<N>, const N: usize, const M: usize> System<M> for Pair<'_, S, N> {
+    fn rhs(&self, t: f64, x: &[f64; M], dx: &mut [f64; M]) {
+        Self::both(x, dx, |a, da| self.0.rhs(t, a, da));
+    }
+
+    #[inline(always)]
+    fn forcing(&self, t: f64) -> Forcing {
+        self.0.forcing(t)
+    }
+
+    #[inline(always)]
+    fn forcing_stages(&self, t: f64, h: f64, c: &[f64], out: &mut [Forcing]) {
+        self.0.forcing_stages(t, h, c, out);
+    }
+
+    #[inline(always)]
+    fn rhs_forced(&self, t: f64, forcing: &Forcing, x: &[f64; M], dx: &mut [f64; M]) {
+        Self::both(x, dx, |a, da| self.0.rhs_forced(t, forcing, a, da));
     }
 }
 

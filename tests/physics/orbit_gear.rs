@@ -178,8 +178,8 @@ fn failures_are_values() {
     assert_eq!(o.class.code(), 5);
 }
 
-/// The adaptive transient at work (issue 3, fact b): with f_m = 0.1 at Ω = 1.88 the motion
-/// is chaotic for about 1760 periods and then settles on P-3. A fixed 1000-period transient
+/// The adaptive transient at work (issue 3, fact b): with f_m = 0.1 at Ω = 1.875 the motion
+/// is chaotic for about 1264 periods and then settles on P-3. A fixed 1000-period transient
 /// labels it chaotic; the default (up to 3000, ended by the repetition test) finds P-3 with
 /// the stable orbit's exponent −c̄/2. (How long a chaotic transient lasts depends on the
 /// exact step sequence: when the integrator's kink look-ahead changed it, Ω = 1.85 — chaotic
@@ -187,11 +187,13 @@ fn failures_are_values() {
 /// forcing became a table (issue 24: the same k̄, ḡ to round-off) the transient at 1.865
 /// fell from 1744 to 832 periods, so it moved to 1.845: 1728; with DOP853 the default and
 /// every stage on its step's piece 1.845 settles after 1312 periods but a fixed 1000 calls it
-/// unsettled, not chaotic, so it moved to 1.88: 1760.)
+/// unsettled, not chaotic, so it moved to 1.88: 1760; with the fused multiply-adds and one
+/// argument reduction per step (issue 37, third round: round-off only) 1.88 settles after
+/// 304 periods, so it moved to 1.875: 1264, and a fixed 1000 calls it chaotic.)
 #[test]
 fn adaptive_transient_outlasts_transient_chaos() {
     let (model, mut s, x0, _) = setup("[dynamics]\nf_m = 0.1\n");
-    let o = run_orbit(&model, &s, 1.88, &x0);
+    let o = run_orbit(&model, &s, 1.875, &x0);
     assert_eq!(
         (o.class, o.period),
         (OrbitClass::Periodic, 3),
@@ -204,7 +206,7 @@ fn adaptive_transient_outlasts_transient_chaos() {
     assert!((o.lle_per_tau + 0.005).abs() < 0.001, "{}", o.lle_per_tau);
     assert!(o.floquet_max_abs < 1.0);
     s.record.transient_max_periods = 1000;
-    let fixed = run_orbit(&model, &s, 1.88, &x0);
+    let fixed = run_orbit(&model, &s, 1.875, &x0);
     assert_eq!(fixed.class, OrbitClass::Chaotic, "{}", fixed.class_label());
 }
 
