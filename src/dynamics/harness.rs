@@ -14,7 +14,7 @@ use super::model::{Forced, Model};
 use super::poincare::section_tau;
 use super::reference::{monodromy2, Mathieu, MATHIEU_PERIOD};
 use super::system::{Forcing, System};
-use super::tableau::{combine, Norm, Pair, MAX_STAGES, SLOTS};
+use super::tableau::{combine, stage_state, Norm, Pair, MAX_STAGES, SLOTS};
 use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 use nalgebra::allocator::Allocator;
 use nalgebra::linalg::balancing::balance_parlett_reinsch;
@@ -74,7 +74,7 @@ pub enum Part {
     Forcing,
     /// The right-hand side of stages 2…s and of the end derivative.
     Rhs,
-    /// The stage states x + h Σ a kᵢ of stages 2…s and the solution x + h Σ b kᵢ.
+    /// The stage states x + Σ (h a) kᵢ of stages 2…s and the solution x + h Σ b kᵢ.
     StageSums,
     /// The pair's error norm.
     ErrorNorm,
@@ -179,12 +179,14 @@ impl<'a> TrialParts<'a> {
                 self.k[tab.stages()][0]
             }
             Part::StageSums => {
-                let mut sum = [0.0; 20];
-                for row in tab.a.iter().chain(std::iter::once(&tab.b)) {
-                    combine(&self.x, h, &self.k, row, &mut sum, &mut self.y);
+                for row in tab.a {
+                    stage_state(&self.x, h, &self.k, row, &mut self.y);
                     // each stage's state is read (by its right-hand side in a step)
                     std::hint::black_box(&mut self.y);
                 }
+                let mut sum = [0.0; 20];
+                combine(&self.x, h, &self.k, &tab.b, &mut sum, &mut self.y);
+                std::hint::black_box(&mut self.y);
                 self.y[0] + sum[0]
             }
             Part::ErrorNorm => P::error_norm(&self.k, &self.x, &self.y, &self.y, h, &self.norm),
