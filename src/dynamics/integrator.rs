@@ -27,8 +27,8 @@ use super::events::{
 };
 use super::system::{Forcing, Piece, System, ANY_PIECE};
 use super::tableau::{
-    combine, dense_coefficients, interpolate, Norm, Pair, Span, Tableau, CONT_ROWS, MAX_STAGES,
-    SLOTS,
+    combine, dense_coefficients, interpolate, stage_state, Norm, Pair, Span, Tableau, CONT_ROWS,
+    MAX_STAGES, SLOTS,
 };
 use super::tolerances::{IntegrationError, StepCounts, Tolerances};
 pub use crate::config::IntegratorMethod as Method;
@@ -273,12 +273,13 @@ impl<const N: usize> Integrator<N> {
         self.step_here(sys)
     }
 
-    /// [`Self::step`] compiled for AVX2 (x86-64-v3 less MOVBE; 256-bit registers: four
-    /// components of a stage's sum per instruction, where SSE2 holds two). The same
-    /// operations in the same order: FMA is enabled (the other instructions of that level
-    /// come with it) but the compiler contracts no multiply and add into a fused one, so the
-    /// results are bit for bit those of the portable code. Measured against the plain AVX
-    /// build: 3–4% less time per step (docs/dynamics.md).
+    /// [`Self::step`] compiled for AVX2 and FMA (x86-64-v3 less MOVBE; 256-bit registers:
+    /// four components of a stage's sum per instruction, where SSE2 holds two). The same
+    /// operations in the same order: the stage sums and the error norm are written with
+    /// `f64::mul_add`, one instruction (`vfmadd`) here and a correctly rounded library call in
+    /// the portable build (slow: about ten times the step's time there), so the results are
+    /// bit for bit those of the portable code; the compiler contracts no other multiply and
+    /// add. Measured: docs/dynamics.md, "Third round".
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma,bmi1,bmi2")]
     fn step_avx<S: System<N>>(&mut self, sys: &S) -> Result<(), IntegrationError> {
@@ -492,9 +493,7 @@ impl<const N: usize> Integrator<N> {
         let tab = &P::TABLEAU;
         let stages = tab.stages();
         let mut fc = [[0.0; 4]; MAX_STAGES - 1];
-        for j in 0..tab.c.len() {
-            fc[j] = sys.forcing(self.t + tab.c[j] * h);
-        }
+        sys.forcing_stages(self.t, h, tab.c, &mut fc);
         self.forcing_end = fc[stages - 2];
         let tr = Trial {
             sys,
@@ -643,17 +642,17 @@ struct Trial<'a, S, const N: usize> {
 }
 
 impl<S: System<N>, const N: usize> Trial<'_, S, N> {
-    /// Stage J (J ≥ 2) of pair P, if P has it: its state from the stages before it, its
-    /// derivative into slot J − 1. J is a constant, so is the stage's row: its sum is
-    /// unrolled, the partial sums in registers.
+    /// Stage J (J ≥ 2) of pair P, if P has it: its state from the stages before it
+    /// ([`stage_state`]), its derivative into slot J − 1. J is a constant, so is the stage's
+    /// row: its sum is unrolled, the partial sums in registers.
     #[inline(always)]
     fn stage<P: Pair, const J: usize>(&self, k: &mut [[f64; N]; SLOTS]) {
         let tab = &P::TABLEAU;
         if J > tab.stages() {
             return;
         }
-        let (mut sum, mut y) = ([0.0; N], [0.0; N]);
-        combine(self.x, self.h, k, &tab.a[J - 2], &mut sum, &mut y);
+        let mut y = [0.0; N];
+        stage_state(self.x, self.h, k, &tab.a[J - 2], &mut y);
         let t = self.t + tab.c[J - 2] * self.h;
         self.sys
             .rhs_on(t, &self.fc[J - 2], self.piece, &y, &mut k[J - 1]);
