@@ -37,6 +37,7 @@ pub fn traversed(piece: Piece, end_piece: Piece, g0: f64, g1: f64) -> bool {
 /// trial's interpolant `g_at(s)`, has gone [`EVENT_DEPTH`] past the zero between g0 (step
 /// start) and g1 (trial end), by Illinois regula falsi; None when the trial does not cross
 /// (or already ends within the depth).
+#[inline(always)]
 pub fn past_crossing(mut g_at: impl FnMut(f64) -> f64, g0: f64, g1: f64) -> Option<f64> {
     if !crosses(g0, g1) {
         return None;

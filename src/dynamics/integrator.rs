@@ -371,7 +371,10 @@ impl<const N: usize> Integrator<N> {
     /// the first see the other side: an O(h) error in a tangent vector or fundamental
     /// matrix), and the depth, far above round-off, stops the search from chasing the
     /// surface at the 1e-15 level. None when there is no crossing or the trial already ends
-    /// less than the depth past it.
+    /// less than the depth past it. Inlined into the step, so that the dispatched AVX2 build
+    /// compiles it too: out of line it is portable code, whose fused multiply-adds in the
+    /// continuous extension are library calls (measured: +50 % per period with events on).
+    #[inline(always)]
     fn event_step<S: System<N>>(
         &mut self,
         sys: &S,
