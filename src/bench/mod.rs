@@ -138,7 +138,7 @@ pub const SECTIONS: &[Section] = &[
     },
     Section {
         name: "point-draws",
-        about: "point-contact TEHL on 40 random contacts of the issue's range (F 50-3000 N, R_x 5-50 mm, R_y/R_x 1-8, u_e 0.5-20 m/s, SRR 0-1), each on 129 and 257 nodes (GEARSWEEP_POINT_DRAWS_NODES, _COUNT, _SEED, _THERMAL): converged fraction, cycles, the wall-time ratio of successive grids",
+        about: "point-contact TEHL on random contacts (40 by default) of the issue's range (F 50-3000 N, R_x 5-50 mm, R_y/R_x 1-8, u_e 0.5-20 m/s, SRR 0-1), each on every grid of GEARSWEEP_POINT_DRAWS_NODES (default 129 and 257; also _COUNT, _SEED, _THERMAL): converged fraction, cycles, the wall-time ratio of successive grids",
         run: point_draws::run,
     },
     Section {
