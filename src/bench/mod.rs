@@ -49,6 +49,7 @@ use anyhow::{anyhow, bail};
 use std::time::Instant;
 
 mod boundaries;
+mod env;
 mod point_draws;
 pub mod point_envelope;
 mod scale;

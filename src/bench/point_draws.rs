@@ -10,11 +10,11 @@
 //! slow tier's draws), `GEARSWEEP_POINT_DRAWS_THERMAL` (`1`: every other draw thermal, as the
 //! tests draw them; default isothermal).
 
+use super::env;
 use crate::config::{LubricantConfig, SolidsConfig, TehlConfig};
 use crate::tehl::film::closed_form::hertz_point;
 use crate::tehl::reference::point_draws;
 use crate::tehl::{Lubricant, PointError, PointSolver, Temperature};
-use anyhow::{anyhow, bail};
 use std::time::Instant;
 
 /// One solve: converged (cycles), refused up front, or failed; wall time, s.
@@ -22,34 +22,6 @@ struct Solve {
     cycles: Option<usize>,
     refused: bool,
     secs: f64,
-}
-
-fn var<T: std::str::FromStr>(name: &str, default: T) -> anyhow::Result<T> {
-    match std::env::var(name) {
-        Ok(v) => v
-            .trim()
-            .parse()
-            .map_err(|_| anyhow!("{name}={v:?} is not a valid value")),
-        Err(_) => Ok(default),
-    }
-}
-
-fn grids() -> anyhow::Result<Vec<usize>> {
-    let v = std::env::var("GEARSWEEP_POINT_DRAWS_NODES").unwrap_or_else(|_| "129,257".into());
-    let mut out = Vec::new();
-    for s in v.split(',') {
-        let n: usize = s
-            .trim()
-            .parse()
-            .map_err(|_| anyhow!("GEARSWEEP_POINT_DRAWS_NODES: {s:?} is not a node count"))?;
-        let mut cfg = TehlConfig::default();
-        cfg.point.nodes = n;
-        if let Err(e) = cfg.point.validate() {
-            bail!("GEARSWEEP_POINT_DRAWS_NODES: {}", e.message);
-        }
-        out.push(n);
-    }
-    Ok(out)
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -62,10 +34,10 @@ fn median(v: &mut [f64]) -> f64 {
 
 /// Run the section.
 pub fn run() -> anyhow::Result<()> {
-    let grids = grids()?;
-    let count: usize = var("GEARSWEEP_POINT_DRAWS_COUNT", 40)?;
-    let seed: u64 = var("GEARSWEEP_POINT_DRAWS_SEED", 1)?;
-    let thermal = var("GEARSWEEP_POINT_DRAWS_THERMAL", 0u8)? == 1;
+    let grids = env::point_grids("GEARSWEEP_POINT_DRAWS_NODES", &[129, 257])?;
+    let count: usize = env::value("GEARSWEEP_POINT_DRAWS_COUNT", 40)?;
+    let seed: u64 = env::value("GEARSWEEP_POINT_DRAWS_SEED", 1)?;
+    let thermal = env::value("GEARSWEEP_POINT_DRAWS_THERMAL", 0u8)? == 1;
     let lub = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
     let mut solvers: Vec<PointSolver> = grids
         .iter()

@@ -18,6 +18,7 @@
 //! `GEARSWEEP_POINT_ENVELOPE_TEMPERATURES` (`isothermal`, `thermal`) = comma-separated lists
 //! replacing the chart's grids, R_y/R_x and temperatures.
 
+use super::env;
 use crate::config::{SolidsConfig, TehlConfig};
 use crate::plot::point_envelope::{self as figure, EnvelopeFigure};
 use crate::tehl::reference::{
@@ -448,18 +449,6 @@ pub fn draw(chart: &Chart, cells: &[Cell], path: &std::path::Path) -> anyhow::Re
     figure::draw(&fig, path).map_err(|e| anyhow!(e))
 }
 
-/// The comma-separated numbers of environment variable `name`, when it is set.
-fn list(name: &str) -> anyhow::Result<Option<Vec<f64>>> {
-    let Ok(v) = std::env::var(name) else {
-        return Ok(None);
-    };
-    let parsed: Result<Vec<f64>, _> = v.split(',').map(|s| s.trim().parse::<f64>()).collect();
-    match parsed {
-        Ok(p) if !p.is_empty() && p.iter().all(|x| x.is_finite() && *x >= 1.0) => Ok(Some(p)),
-        _ => bail!("{name}={v:?}: a comma-separated list of numbers >= 1"),
-    }
-}
-
 /// The section: solve the chart the environment names, print the report, draw the figure.
 pub fn run() -> anyhow::Result<()> {
     let which = std::env::var("GEARSWEEP_POINT_ENVELOPE").unwrap_or_else(|_| "coarse".into());
@@ -469,18 +458,8 @@ pub fn run() -> anyhow::Result<()> {
         other => bail!("GEARSWEEP_POINT_ENVELOPE={other:?}: coarse or full"),
     };
     let mut chart = chart;
-    if let Some(v) = list("GEARSWEEP_POINT_ENVELOPE_NODES")? {
-        chart.nodes = v.into_iter().map(|n| n as usize).collect();
-    }
-    // the solver's own grid rule (2^k + 1 nodes in its range), as `tehl.point.nodes` is held to
-    for &nodes in &chart.nodes {
-        let mut cfg = TehlConfig::default();
-        cfg.point.nodes = nodes;
-        if let Err(inv) = cfg.validate() {
-            bail!("GEARSWEEP_POINT_ENVELOPE_NODES: {}", inv.message);
-        }
-    }
-    if let Some(v) = list("GEARSWEEP_POINT_ENVELOPE_RATIOS")? {
+    chart.nodes = env::point_grids("GEARSWEEP_POINT_ENVELOPE_NODES", &chart.nodes)?;
+    if let Some(v) = env::list("GEARSWEEP_POINT_ENVELOPE_RATIOS")? {
         chart.ratios = v;
     }
     if let Ok(t) = std::env::var("GEARSWEEP_POINT_ENVELOPE_TEMPERATURES") {
@@ -495,12 +474,7 @@ pub fn run() -> anyhow::Result<()> {
             })
             .collect::<anyhow::Result<_>>()?;
     }
-    let threads = match std::env::var("GEARSWEEP_POINT_ENVELOPE_THREADS") {
-        Ok(t) => t
-            .parse::<usize>()
-            .map_err(|e| anyhow!("GEARSWEEP_POINT_ENVELOPE_THREADS={t:?}: {e}"))?,
-        Err(_) => 1,
-    };
+    let threads: usize = env::value("GEARSWEEP_POINT_ENVELOPE_THREADS", 1)?;
     let plot = std::env::var("GEARSWEEP_POINT_ENVELOPE_PLOT")
         .unwrap_or_else(|_| "docs/figures/point-envelope.png".into());
     let cells = solve(&chart, threads);

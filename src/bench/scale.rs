@@ -21,15 +21,6 @@ impl Progress for Quiet {
     fn unit_written(&self, _: usize) {}
 }
 
-fn env_usize(name: &str, default: usize) -> anyhow::Result<usize> {
-    match std::env::var(name) {
-        Ok(v) => v
-            .parse()
-            .map_err(|_| anyhow::anyhow!("{name}={v:?}: not a positive integer")),
-        Err(_) => Ok(default),
-    }
-}
-
 /// The cheap sweep: `n` Ω points over 0.40–2.80 in units of `unit` points.
 fn sweep_text(n: usize, unit: usize) -> String {
     format!(
@@ -84,8 +75,8 @@ fn phase_line(name: &str, t: Instant, start_mb: Option<f64>, extra: &str) {
 
 /// Run the section.
 pub fn scale() -> anyhow::Result<()> {
-    let n = env_usize("GEARSWEEP_BENCH_SCALE_OMEGA", 100_000)?.max(2);
-    let unit = env_usize("GEARSWEEP_BENCH_SCALE_UNIT", 1000)?.max(1);
+    let n = super::env::value("GEARSWEEP_BENCH_SCALE_OMEGA", 100_000)?.max(2);
+    let unit = super::env::value("GEARSWEEP_BENCH_SCALE_UNIT", 1000)?.max(1);
     let tmp = std::env::temp_dir().join(format!("gearsweep-scale-{}", std::process::id()));
     std::fs::create_dir_all(&tmp)?;
     let result = measure(&tmp, n, unit);
