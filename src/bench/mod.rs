@@ -1074,13 +1074,17 @@ fn point_grids() -> anyhow::Result<()> {
                 let base = *coarse.get_or_insert(best);
                 println!(
                     "point {name}, {nodes} nodes, load step {}: {} cycles, {:.0} work units, \
-                     {best:.3} s (best of {REPEATS}), {:.2}x 129 nodes, h_c {:.5} um, h_min {:.5} um",
+                     {best:.3} s (best of {REPEATS}), {:.2}x 129 nodes, h_c {:.5} um, h_min {:.5} um \
+                     (between the nodes {:.5} um), p_max {:.5} GPa (between the nodes {:.5} GPa)",
                     if load_step { "on " } else { "off" },
                     f.cycles,
                     f.work_units,
                     best / base,
                     f.h_c_m * 1e6,
-                    f.h_min_m * 1e6
+                    f.h_min_m * 1e6,
+                    f.h_min_refined_m * 1e6,
+                    f.p_max_pa * 1e-9,
+                    f.p_max_refined_pa * 1e-9
                 );
             }
         }

@@ -131,9 +131,21 @@ fn check_grid_convergence(nodes: [usize; 3]) {
             );
         }
         let tol = 0.05 * (129.0 / nodes[1] as f64).powi(2);
-        let film = |f: &PointSolution| [f.h_c_m, f.h_min_m];
+        for f in &got {
+            // the vertex of the node minimum's parabolas lies at or below the node
+            assert!(f.h_min_refined_m <= f.h_min_m, "{}: {f:?}", c.name);
+            assert!(f.p_max_refined_pa >= f.p_max_pa, "{}: {f:?}", c.name);
+        }
+        let film = |f: &PointSolution| [f.h_c_m, f.h_min_m, f.h_min_refined_m];
         let (a, b, d) = (film(&got[0]), film(&got[1]), film(&got[2]));
-        for (k, (what, lo, hi)) in [("h_c", 3.0, 5.0), ("h_min", 2.5, 7.0)].iter().enumerate() {
+        // measured (docs/tehl-point.md, "Fine grids"): h_c 3.88/3.88 (circle), h_min at the
+        // node 3.6–5.2, between the nodes 3.1–4.9 over 65/129/257 and 129/257/513
+        let orders = [
+            ("h_c", 3.0, 5.0),
+            ("h_min", 2.5, 7.0),
+            ("h_min between the nodes", 2.8, 6.0),
+        ];
+        for (k, (what, lo, hi)) in orders.iter().enumerate() {
             let ratio = (b[k] - a[k]) / (d[k] - b[k]);
             assert!(
                 ratio >= *lo && ratio <= *hi,

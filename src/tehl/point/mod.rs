@@ -6,6 +6,7 @@
 mod coupling;
 mod dcfft;
 mod error;
+mod extrema;
 mod multigrid;
 mod report;
 mod solver;

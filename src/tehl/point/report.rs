@@ -84,6 +84,11 @@ pub struct PointReport {
     pub p_center_gpa: f64,
     /// Minimum film on the centre line, μm.
     pub h_min_centre_line_um: f64,
+    /// The minimum film between the nodes (the node minimum refined by its parabolas along x
+    /// and y), μm.
+    pub h_min_refined_um: f64,
+    /// The highest pressure between the nodes, refined the same way, GPa.
+    pub p_max_refined_gpa: f64,
     /// Highest temperature rise of surface 1 and 2, K.
     pub dt_surface_k: [f64; 2],
     /// Secant stiffness of the whole contact ∬p/h dA, N/m.
@@ -173,6 +178,8 @@ impl PointReport {
             ellipticity: f.ellipticity,
             p_center_gpa: f.p_center_pa * 1e-9,
             h_min_centre_line_um: f.h_min_centre_line_m * 1e6,
+            h_min_refined_um: f.h_min_refined_m * 1e6,
+            p_max_refined_gpa: f.p_max_refined_pa * 1e-9,
             dt_surface_k: f.dt_surface_k,
             k_oil_secant_n_per_m: f.k_oil_secant_n_per_m,
             residual_load: f.residual_load,
@@ -252,6 +259,11 @@ impl fmt::Display for PointReport {
             f,
             "  film          h_c {:.4} um   h_min {:.4} um at x = {:.1} um, y = {:.1} um ({}; centre line {:.4} um)",
             self.summary.h_c_um, self.summary.h_min_um, m.x_um, m.y_um, m.region, self.h_min_centre_line_um
+        )?;
+        writeln!(
+            f,
+            "                between the nodes (parabolas through the extremum's neighbours): h_min {:.4} um, p_max {:.4} GPa",
+            self.h_min_refined_um, self.p_max_refined_gpa
         )?;
         writeln!(
             f,

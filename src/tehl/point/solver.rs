@@ -39,6 +39,7 @@
 //! Allocation: [`PointSolver::new`] allocates every buffer; a solve allocates nothing.
 
 use super::error::PointError;
+use super::extrema;
 use super::multigrid::{central_value, CycleRecord, Multigrid, Physics};
 use crate::config::{Rheology, TehlConfig};
 use crate::tehl::film::closed_form::{hertz_point, nijenbanning_h_c};
@@ -99,6 +100,15 @@ pub struct PointSolution {
     pub h_min_at_m: [f64; 2],
     /// Minimum film thickness on the centre line y = 0, m.
     pub h_min_centre_line_m: f64,
+    /// The minimum film between the nodes: the node minimum refined by the parabolas through
+    /// it and its neighbours along x and y (`extrema.rs`), m. Converges at second order in the
+    /// mesh size where the node value's location error leaves it first order in places.
+    pub h_min_refined_m: f64,
+    /// Where the refined minimum is: (x, y), m.
+    pub h_min_refined_at_m: [f64; 2],
+    /// The highest pressure between the nodes, refined as [`Self::h_min_refined_m`] (at
+    /// least the interpolated centre pressure), Pa.
+    pub p_max_refined_pa: f64,
     /// Flash temperature rise: highest surface temperature − T0, K.
     pub dt_flash_k: f64,
     /// Highest film temperature − T0, K.
@@ -776,13 +786,16 @@ impl PointSolver {
         }
         let lv = self.mg.finest();
         let (mut hmin, mut at) = (f64::INFINITY, 0);
-        let (mut pmax, mut stiff, mut load) = (0.0f64, 0.0, 0.0);
+        let (mut pmax, mut p_at, mut stiff, mut load) = (0.0f64, 0, 0.0, 0.0);
         for c in 0..nx * ny {
             if lv.h[c] < hmin {
                 hmin = lv.h[c];
                 at = c;
             }
-            pmax = pmax.max(lv.p[c]);
+            if lv.p[c] > pmax {
+                pmax = lv.p[c];
+                p_at = c;
+            }
             stiff += lv.p[c] / lv.h[c].max(1e-12);
             load += lv.p[c];
         }
@@ -805,6 +818,8 @@ impl PointSolver {
             }
         }
         let (ax, ay) = lv.xy(&ph, at % nx, at / nx);
+        let h_vertex = extrema::refine(&lv.h, nx, ny, at);
+        let p_vertex = extrema::refine(&lv.p, nx, ny, p_at);
         let p_center = central_value(lv, &ph, &lv.p);
         let f = self.contact.load_n;
         let generated = heat.generated_w_per_m;
@@ -822,6 +837,12 @@ impl PointSolver {
             h_min_m: ph.hs * hmin,
             h_min_at_m: [ax * ph.a, ay * ph.a],
             h_min_centre_line_m: ph.hs * centre_min,
+            h_min_refined_m: ph.hs * h_vertex.value,
+            h_min_refined_at_m: [
+                (ph.x0 + h_vertex.i * lv.hx) * ph.a,
+                (ph.y0 + h_vertex.j * lv.hy) * ph.a,
+            ],
+            p_max_refined_pa: ph.p_h * p_vertex.value.max(pmax).max(p_center),
             dt_flash_k: dts[0].max(dts[1]),
             dt_film_k: dt_film,
             dt_surface_k: dts,
