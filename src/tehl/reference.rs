@@ -366,7 +366,12 @@ use super::film::PointContact;
 /// 15 % (the criterion). Hamrock & Dowson (1977) fit their own isothermal solutions
 /// (Barus viscosity, Dowson–Higginson density, coarse grids) to about ±5 % in their
 /// parameter range; Nijenbanning et al. (1994) fit multigrid solutions (Barus,
-/// incompressible) to a few per cent; the two differ from each other by up to 20 %.
+/// incompressible) to a few per cent. Over the validation grid (129 nodes) the solved h_c is
+/// −10.2 % to −1.3 % from Hamrock–Dowson and −17.4 % to −6.7 % from Nijenbanning with the
+/// Dowson–Higginson density the cases use, −5.7 % to −1.2 % from Nijenbanning when solved
+/// incompressible as his fit was (docs/tehl-point.md, "Isothermal validation"): the
+/// compressibility thins the film by 4–14 %. Hamrock–Dowson / Nijenbanning is 0.89–0.94
+/// there at M ≥ 100.
 pub const POINT_FILM_TOL: f64 = 0.15;
 
 /// Hamrock–Dowson (1977) isothermal film thickness of an elliptical contact (h_min, h_c) in
@@ -700,6 +705,13 @@ mod tests {
         let (m, l) = (1.0e8f64, 20.0f64);
         let hep = 1.48 * 1.63f64.powf(-0.35) * m.powf(-1.0 / 12.0) * l.powf(0.75);
         assert!((nijenbanning_h_c(m, l, 1.0) / hep - 1.0).abs() < 0.02);
+        // elastic–isoviscous limit (circle, L → 0): 3.18 (1.63)^(−14/25) M^(−2/15); with the
+        // former 0.1^(−4) in place of 0.1^4 the formula gave 0.10 at M = 100 against 1.31
+        for m in [20.0f64, 100.0, 500.0] {
+            let hei = 3.18 * 1.63f64.powf(-0.56) * m.powf(-2.0 / 15.0);
+            let r = nijenbanning_h_c(m, 1e-3, 1.0) / hei;
+            assert!((r - 1.0).abs() < 0.02, "M {m}: H/H_EI {r}");
+        }
         // rigid–isoviscous limit: 145 (1.796)^(−15/7) M^(−2)
         let (m, l) = (0.01f64, 0.01f64);
         let hri = 145.0 * 1.796f64.powf(-15.0 / 7.0) / (m * m);
@@ -726,8 +738,9 @@ mod tests {
 
     #[test]
     fn nijenbanning_and_hamrock_dowson_agree_roughly_at_heavy_load() {
-        // the two fits agree within 40 % in the elastic–piezoviscous regime (M ≥ 100; at
-        // light load Hamrock–Dowson's power law is outside its range)
+        // the two fits agree within 30 % in the elastic–piezoviscous regime (M ≥ 100; at
+        // light load Hamrock–Dowson's power law is outside its range; measured HD/N
+        // 0.89–0.94)
         for c in point_isothermal_cases()
             .into_iter()
             .filter(|c| c.m >= 100.0)
@@ -743,7 +756,7 @@ mod tests {
             let (_, hc) = hamrock_dowson(&gr, c.contact.rx_m, c.contact.ry_m);
             let n = nijenbanning(&gr, c.contact.rx_m, c.contact.ry_m);
             let r = hc.value / n.value;
-            assert!(r > 0.7 && r < 1.4, "{}: HD/N = {r}", c.name);
+            assert!(r > 0.7 && r < 1.3, "{}: HD/N = {r}", c.name);
         }
     }
 }

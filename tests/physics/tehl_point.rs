@@ -86,12 +86,12 @@ fn grid_convergence_cases() -> Vec<PointCase> {
 /// deterministic stand-in for "at most about 3× the coarser grid's wall time", a work unit
 /// costing about 4× on the finer grid). h_c and h_min hold the Hamrock–Dowson / Nijenbanning
 /// bands of the 129-node validation from 129 nodes on, and the grids converge at second order: the ratio of
-/// successive differences of h_c is within 3–5 (4 for second order; measured 3.85–3.99),
+/// successive differences of h_c is within 3–5 (4 for second order; measured 3.81–4.02),
 /// that of h_min within 2.5–7 (the minimum is a node value whose location moves with the
-/// grid; measured 3.3–5.2), and the finest grid agrees with the middle one within
-/// 5 % × (129/middle)² in h_c and h_min (at 129 nodes the circle's h_c is 3.9 % below the
-/// grid limit, so 257 nodes lie 3/4 of that above it; measured 257 vs 129: +3.0 % and +1.4 %
-/// in h_c, +2.1 % and +1.2 % in h_min; 513 vs 257: +0.76 %, +0.35 %, +0.40 %, +0.37 %).
+/// grid; measured 3.46–4.40), and the finest grid agrees with the middle one within
+/// 5 % × (129/middle)² in h_c and h_min (at 129 nodes the circle's h_c is 4.2 % below the
+/// grid limit, so 257 nodes lie 3/4 of that above it; measured 257 vs 129: +3.3 % and +1.5 %
+/// in h_c, +2.3 % and +1.6 % in h_min; 513 vs 257: +0.81 %, +0.37 %, +0.51 %, +0.44 %).
 fn check_grid_convergence(nodes: [usize; 3]) {
     for c in grid_convergence_cases() {
         let lub = Lubricant::new(&c.lubricant, &c.solids);

@@ -174,15 +174,18 @@ fn out_of_range_contacts_are_refused_up_front() {
     assert!(moes_m(&slow, &lub) > 5000.0);
 }
 
-/// The two classes the retry cures (docs/tehl-point.md "Robustness"): on 257 nodes M 100,
-/// L 20 diverged slowly (the residual from 3e-3 to 2e9 in 150 cycles, no cycle growing it
-/// tenfold), on 65 nodes M 500, L 6 stalled in a limit cycle at 7e-5–1.5e-4. Both now fail
-/// their direct solve within the guards and converge on the retry with the line relaxation
-/// halved; every residual of the history is finite and none above 10 (the first was 2e9).
+/// The retry (docs/tehl-point.md "Robustness"): the chart's cells that need it fail their
+/// direct solve within the guards and converge on the retry with the line relaxation halved;
+/// every residual of the history is finite and none above 10. They were M 100, L 20 on 257
+/// nodes (a slow divergence, the residual from 3e-3 to 2e9 in 150 cycles) and M 500, L 6 on
+/// 65 (a limit cycle at 7e-5–1.5e-4) while the solver started from Nijenbanning's formula
+/// with 0.1^(−4) for 0.1^4 (too thin a film); with the corrected start the first converges
+/// directly (21 cycles) and the second fails on 65 nodes (docs/tehl-point.md, "Envelope"),
+/// and M 500, L 20 is the chart's cell that needs the retry, on 129 and 257 nodes.
 #[test]
 fn the_retry_reaches_a_slow_divergence_and_a_limit_cycle() {
     let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
-    for (m, l, nodes) in [(100.0, 20.0, 257), (500.0, 6.0, 65)] {
+    for (m, l, nodes) in [(500.0, 20.0, 129), (500.0, 20.0, 257)] {
         let c = point_contact_for(m, l, 0.02, 1.0);
         let mut s = solver(nodes);
         let f = s

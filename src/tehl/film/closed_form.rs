@@ -212,8 +212,14 @@ pub fn point_groups(f: f64, rx: f64, u_e: f64, eta0: f64, alpha: f64, e: f64) ->
 /// H_EI = 3.18 (1 + 0.006 ln λ + 0.63 λ^(4/7))^(−14/25) λ^(−1/15) M^(−2/15),
 /// H_RP = 1.29 (1 + 0.691 λ)^(−2/3) L^(2/3),
 /// H_EP = 1.48 (1 + 0.006 ln λ + 0.63 λ^(4/7))^(−7/20) λ^(−1/24) M^(−1/12) L^(3/4),
-/// H_c = [(H_RI^(3/2) + (H_EI^(−4) + 0.1^(−4))^(−3/8))^(2s/3) + (H_RP^(−8) + H_EP^(−8))^(−s/8)]^(1/s),
-/// s = 3/2 (1 + e^(−1.2 H_EI/H_RI)). The point solver starts its gap from it.
+/// H_c = [(H_RI^(3/2) + (H_EI^(−4) + 0.1^4)^(−3/8))^(2s/3) + (H_RP^(−8) + H_EP^(−8))^(−s/8)]^(1/s),
+/// s = 3/2 (1 + e^(−1.2 H_EI/H_RI)). The isoviscous part tends to H_EI as L → 0 (the 0.1^4
+/// caps H_EI^(3/2) only for H_EI ≳ 10, at loads where H_RI dominates anyway). The earlier
+/// 0.1^(−4) capped it at 0.032 whatever H_EI; the point solver's isoviscous–elastic films at
+/// L = 2e-3 are 0.82–0.88 H_EI on 129 and 257 nodes, not 0.1, and solved incompressible the
+/// validation cases are −5.7 % to −1.2 % from this form (+4 % to +22 % from the former one;
+/// docs/tehl-point.md, "Envelope over the Moes chart"). The point solver starts its gap and
+/// sizes its domain and coarsest grid from it.
 pub fn nijenbanning_h_c(m: f64, l: f64, lambda: f64) -> f64 {
     let lam = lambda.clamp(1e-6, 1.0);
     let elastic = 1.0 + 0.006 * lam.ln() + 0.63 * lam.powf(4.0 / 7.0);
@@ -226,7 +232,7 @@ pub fn nijenbanning_h_c(m: f64, l: f64, lambda: f64) -> f64 {
         * m.powf(-1.0 / 12.0)
         * l.powf(0.75);
     let s = 1.5 * (1.0 + (-1.2 * h_ei / h_ri).exp());
-    let iso = h_ri.powf(1.5) + (h_ei.powi(-4) + 0.1f64.powi(-4)).powf(-3.0 / 8.0);
+    let iso = h_ri.powf(1.5) + (h_ei.powi(-4) + 0.1f64.powi(4)).powf(-3.0 / 8.0);
     let piezo = (h_rp.powi(-8) + h_ep.powi(-8)).powf(-1.0 / 8.0);
     (iso.powf(2.0 * s / 3.0) + piezo.powf(s)).powf(1.0 / s)
 }
