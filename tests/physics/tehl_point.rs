@@ -138,8 +138,8 @@ fn check_grid_convergence(nodes: [usize; 3]) {
         }
         let film = |f: &PointSolution| [f.h_c_m, f.h_min_m, f.h_min_refined_m];
         let (a, b, d) = (film(&got[0]), film(&got[1]), film(&got[2]));
-        // measured (docs/tehl-point.md, "Fine grids"): h_c 3.88/3.88 (circle), h_min at the
-        // node 3.6–5.2, between the nodes 3.1–4.9 over 65/129/257 and 129/257/513
+        // measured (docs/tehl-point.md, "Fine grids"): h_c 3.81–4.02, h_min at the
+        // node 3.45–4.40, between the nodes 3.49–4.44 over 65/129/257 and 129/257/513
         let orders = [
             ("h_c", 3.0, 5.0),
             ("h_min", 2.5, 7.0),
