@@ -131,13 +131,20 @@ fn seeded_isothermal_draws_converge() {
     assert!(draws(34, 4, 129, false).is_empty());
 }
 
-/// 200 isothermal draws on the default grid. (Of the first 20 thermal draws of this seed 18
-/// converge, one is refused and one, near-full sliding at 2.28 GPa, still fails:
-/// docs/tehl-point.md, "Robustness".)
+/// 200 isothermal draws on the default grid (the thermal ones: the next test).
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]
 fn two_hundred_draws_converge_on_the_default_grid() {
     assert!(draws(1, 200, 129, false).is_empty());
+}
+
+/// The first 40 of those draws, every other one thermal, on the default grid: the 20 thermal
+/// ones converge (draw 9 and draw 21 on the 21-layer fallback) or are refused up front
+/// (draw 39, 3.9 GPa); docs/tehl-point.md, "Robustness".
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn forty_draws_every_other_one_thermal_converge_on_the_default_grid() {
+    assert!(draws(1, 40, 129, true).is_empty());
 }
 
 /// The first 40 of those draws on 257 nodes (about 2–3 min on this machine; `gearsweep bench
@@ -246,4 +253,36 @@ fn thermal_contact_at_speed_and_a_cold_slow_contact_converge() {
         f.dt_film_k < 1e-3 && (f.h_c_m / i.h_c_m - 1.0).abs() < 1e-3,
         "{f:?}"
     );
+}
+
+/// Draw 21 of seed 1 (F 2883 N, R_x 21.8 mm, R_y/R_x 1.21, u_e 11.4 m/s, SRR 0.91, 2.28 GPa)
+/// with its inputs as `gearsweep tehl point` takes them printed to 7 digits: on 11 layers the
+/// first sweep from the isothermal field leaves stations of the energy equation 134–192 K
+/// off their roots and the hottest film rose over three updates past 1000 K, which was
+/// reported as a physical runaway; it is a divergence of the 11-layer film ("a station
+/// without a root", `film/coupling.rs`), and the 21-layer fallback, whose stations are
+/// solved from the first sweep, converges with the heat budget closed (docs/tehl-point.md,
+/// "Robustness").
+#[test]
+fn a_rise_with_stations_off_their_roots_is_no_runaway() {
+    let mut s = solver(129);
+    let c = PointContact {
+        load_n: 2883.202,
+        rx_m: 21.8401 * 1e-3,
+        ry_m: 26.3222 * 1e-3,
+        u_e: 11.4079,
+        u_s: 10.3784,
+    };
+    let f = solve(&mut s, &c, Temperature::Thermal);
+    println!(
+        "draw 21: {} layers, {} updates, {} cycles, film +{:.1} K, h_c {:.4} um",
+        f.nodes[2],
+        f.thermal_updates,
+        f.cycles,
+        f.dt_film_k,
+        f.h_c_m * 1e6
+    );
+    assert_eq!(f.nodes[2], 21, "{f:?}");
+    assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
+    assert!(f.dt_film_k > 300.0 && f.dt_film_k < 500.0, "{f:?}");
 }

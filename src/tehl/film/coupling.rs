@@ -31,10 +31,18 @@
 //! - an accelerated iterate hotter than `max_temperature_k` whose plain map G(T) is not is an
 //!   overshoot of the acceleration: the plain step is taken and the history dropped;
 //! - G(T) itself hotter than the limit after its hottest temperature rose at every one of
-//!   the last [`RISING_UPDATES`] updates is a physical runaway
-//!   ([`LineError::ThermalRunaway`](crate::tehl::LineError::ThermalRunaway): the film heats faster
-//!   than it can conduct and convect the heat away at any temperature the viscosity law
-//!   covers — a Newtonian film sheared at GPa pressure does this);
+//!   the last [`RISING_UPDATES`] updates, every station of its sweep solved, is a physical
+//!   runaway ([`LineError::ThermalRunaway`](crate::tehl::LineError::ThermalRunaway): the film
+//!   heats faster than it can conduct and convect the heat away at any temperature the
+//!   viscosity law covers — a Newtonian film sheared at GPa pressure does this); with a
+//!   station of that sweep left without a root it is a divergence, "a station without a
+//!   root", for the finer film (the sweep's temperatures solve no energy equation; measured,
+//!   issue 34's point draw 21 — F 2883 N, R_x 21.8 mm, u_e 11.4 m/s, SRR 0.91, 2.28 GPa —
+//!   with its inputs printed to 7 digits, 11 layers: the first sweep from the isothermal field
+//!   left a station 192 K off its root, and the hottest film rose 739 → 952 → 1332 K over
+//!   three updates with stations 134–192 K off and the pressures unconverged (residual
+//!   1.3e-2, 1.9e-2); on 21 layers every station is solved from the first sweep and the film
+//!   converges at 698 K in 32 updates);
 //! - a field that settles while a station of the energy equation is left at a residual above
 //!   `tolerance_t_k` is a divergence too ("a station without a root": near a fold of its
 //!   shear heating no step lowers that station's residual, it stays where it was, and the
@@ -477,12 +485,30 @@ fn check_progress<F: CoupledFilm>(
         return Ok(Verdict::Continue);
     }
     if hottest.is_finite() && hist.rising() {
-        return Err(film.runaway(hist.updates, hottest));
+        let p = hist.progress(change, hottest);
+        return Err(runaway_or_rootless(film, prm, &p));
     }
     let p = hist.progress(change, hottest);
     Ok(Verdict::Damp(
         film.diverged(&p, "film over the temperature limit"),
     ))
+}
+
+/// The error for G(T) over the temperature limit after a steady rise: a physical runaway
+/// when every station of the sweep was solved; with a station left without a root the
+/// temperatures are no solution of the energy equation on this film, and the rise no
+/// evidence of the physics — a divergence, "a station without a root", for the finer film
+/// (module doc).
+fn runaway_or_rootless<F: CoupledFilm>(
+    film: &F,
+    prm: &CouplingParams,
+    p: &ThermalProgress,
+) -> F::Error {
+    if film.worst_station_residual_k() > prm.tolerance_t_k {
+        film.diverged(p, "a station without a root")
+    } else {
+        film.runaway(p.updates, p.max_temperature_k)
+    }
 }
 
 /// The accelerated temperature update from T and G(T) (the plain step where the

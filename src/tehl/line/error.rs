@@ -114,7 +114,8 @@ pub enum LineError {
     /// A physical thermal runaway: the film temperature rose at every one of the last
     /// `coupling::RISING_UPDATES` updates and passed `tehl.max_temperature_k` (the film
     /// heats faster than conduction and convection can remove the heat at any temperature
-    /// the viscosity law covers).
+    /// the viscosity law covers), every station of that sweep solved (a station left
+    /// without a root makes it a [`LineError::ThermalDiverged`]; the fallbacks retry both).
     #[error(
         "thermal runaway at iteration {iteration}: film temperature {max_temperature_k:.1} K \
          exceeds tehl.max_temperature_k = {limit_k} K at w' = {w_n_per_m:.6e} N/m, \

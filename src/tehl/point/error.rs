@@ -128,7 +128,8 @@ pub enum PointError {
     },
     /// A physical thermal runaway: the hottest film temperature of the energy sweep rose at
     /// every one of the last `coupling::RISING_UPDATES` updates and passed
-    /// `tehl.max_temperature_k`.
+    /// `tehl.max_temperature_k`, every station of that sweep solved (a station left without
+    /// a root makes it a [`PointError::ThermalDiverged`], for the finer film).
     #[error(
         "point TEHL thermal runaway after {updates} temperature updates: film temperature \
          {max_temperature_k:.1} K (limit {limit_k} K) at F = {load_n:.6e} N"

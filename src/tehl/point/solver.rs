@@ -281,7 +281,8 @@ impl PointSolver {
     /// front out of range (`check_range`); the direct solve, and when it fails numerically
     /// the continuation in load from a lighter contact (`continuation`); a thermal solve
     /// that diverges with a station of the energy equation left without a root (settled so,
-    /// or not settling) is repeated on `tehl.fallback_film_layers` layers (the line solver's
+    /// not settling, or rising past `tehl.max_temperature_k`: no runaway then,
+    /// `film/coupling.rs`) is repeated on `tehl.fallback_film_layers` layers (the line solver's
     /// finer film: a fold of the discrete station, not of the energy balance,
     /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
     pub fn solve(
