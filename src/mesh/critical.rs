@@ -76,8 +76,9 @@ pub enum CriticalError {
         pairs: String,
         /// Position on the path, mm.
         s_mm: f64,
-        /// The solver's error.
-        source: PointError,
+        /// The solver's error (boxed: its divergence variant carries the temperature
+        /// iteration's progress).
+        source: Box<PointError>,
     },
 }
 
@@ -159,7 +160,7 @@ pub fn critical_points(
                 .map_err(|source| CriticalError::Point {
                     pairs: format!("{}-{}", pairs[0], pairs[1]),
                     s_mm: s * 1e3,
-                    source,
+                    source: Box::new(source),
                 })?;
             cp.point = Some(PointFilm {
                 load_n: c.load_n,

@@ -286,3 +286,31 @@ fn a_rise_with_stations_off_their_roots_is_no_runaway() {
     assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
     assert!(f.dt_film_k > 300.0 && f.dt_film_k < 500.0, "{f:?}");
 }
+
+/// Seed 2's draw 7 at half its speeds (F 208.6 N, R_x 9.50 mm, R_y 10.21 mm, u_e 6.97 m/s,
+/// u_s 1.55 m/s, 1.71 GPa): on 11 layers a station flips between its root and 19–20 K off it
+/// for 100 updates, and the 100th left it on its root; the 21-layer fallback is taken on the
+/// worst station since the last restart (`ThermalProgress::worst_station_k`), not the last
+/// update's, and converges (docs/tehl-point.md, "Robustness"; about 27 s of CPU).
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn a_station_flipping_at_its_fold_takes_the_finer_film() {
+    let mut s = solver(129);
+    let c = PointContact {
+        load_n: 208.575299305346,
+        rx_m: 9.501259064981017 * 1e-3,
+        ry_m: 10.21354717694475 * 1e-3,
+        u_e: 6.96866031826183,
+        u_s: 1.5546931319542934,
+    };
+    let f = solve(&mut s, &c, Temperature::Thermal);
+    println!(
+        "{} layers, {} updates, film +{:.1} K, h_c {:.4} um",
+        f.nodes[2],
+        f.thermal_updates,
+        f.dt_film_k,
+        f.h_c_m * 1e6
+    );
+    assert_eq!(f.nodes[2], 21, "{f:?}");
+    assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
+}

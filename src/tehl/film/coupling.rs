@@ -42,7 +42,11 @@
 //!   left a station 192 K off its root, and the hottest film rose 739 → 952 → 1332 K over
 //!   three updates with stations 134–192 K off and the pressures unconverged (residual
 //!   1.3e-2, 1.9e-2); on 21 layers every station is solved from the first sweep and the film
-//!   converges at 698 K in 32 updates);
+//!   converges at 698 K in 32 updates); every divergence carries the worst station since the
+//!   last restart ([`ThermalProgress::worst_station_k`]) beside the last update's, for a
+//!   station flipping between its root and a rootless point (measured, seed 2's point draw 7
+//!   at half speed: 19–20 K off its root at every other update or so on 11 layers, on its
+//!   root at the 100th);
 //! - a field that settles while a station of the energy equation is left at a residual above
 //!   `tolerance_t_k` is a divergence too ("a station without a root": near a fold of its
 //!   shear heating no step lowers that station's residual, it stays where it was, and the
@@ -181,6 +185,10 @@ pub struct ThermalProgress {
     pub best_update: usize,
     /// Hottest film temperature of the last update, K.
     pub max_temperature_k: f64,
+    /// Largest residual a station of the energy equation was left at over the updates since
+    /// the last restart, K: a station flipping between its root and a rootless point shows
+    /// here whichever side the last update left it on (module doc).
+    pub worst_station_k: f64,
 }
 
 /// What a contact solver gives the outer iteration ([`iterate`]).
@@ -256,6 +264,8 @@ struct History {
     window_start: usize,
     /// Hottest temperature of G(T) at the last [`RISING_UPDATES`] + 1 updates (ring).
     hottest: [f64; RISING_UPDATES + 1],
+    /// Largest station residual since the last restart, K.
+    worst_station: f64,
 }
 
 impl History {
@@ -267,12 +277,15 @@ impl History {
             window_best: f64::INFINITY,
             window_start: 0,
             hottest: [f64::NAN; RISING_UPDATES + 1],
+            worst_station: 0.0,
         }
     }
 
-    /// Record one update: the largest change of G(T) from T and G(T)'s hottest temperature.
-    fn record(&mut self, change: f64, hottest: f64) {
+    /// Record one update: the largest change of G(T) from T, G(T)'s hottest temperature and
+    /// the largest residual a station of its sweep was left at.
+    fn record(&mut self, change: f64, hottest: f64, station: f64) {
         self.updates += 1;
+        self.worst_station = self.worst_station.max(station);
         if change < self.best_change {
             self.best_change = change;
             self.best_update = self.updates;
@@ -288,6 +301,7 @@ impl History {
 
     /// A fresh stall window from the current update (after a change of damping).
     fn restart(&mut self) {
+        self.worst_station = 0.0;
         self.best_update = self.updates;
         self.window_start = self.updates;
         self.window_best = self.best_change;
@@ -324,6 +338,7 @@ impl History {
             best_change_k: self.best_change,
             best_update: self.best_update,
             max_temperature_k: hottest,
+            worst_station_k: self.worst_station,
         }
     }
 }
@@ -382,7 +397,7 @@ fn iterate_from<F: CoupledFilm>(
         if change_seen < hist.best_change {
             save_best(film);
         }
-        hist.record(change_seen, hottest);
+        hist.record(change_seen, hottest, film.worst_station_residual_k());
         if trace_enabled() {
             film.trace(hist.updates, change, hottest);
         }
@@ -547,4 +562,24 @@ fn floor_temperatures(field: &mut [f64], t0: f64) -> f64 {
         tmax = tmax.max(*t);
     }
     tmax
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The progress an error carries holds the worst station since the last restart, not
+    /// the last update's: a station flipping between its root and a rootless point shows
+    /// even when the last update left it on its root.
+    #[test]
+    fn the_worst_station_since_the_restart_is_kept() {
+        let mut h = History::new();
+        h.record(5.0, 400.0, 1e-7);
+        h.record(4.0, 401.0, 19.5);
+        h.record(4.5, 402.0, 2.7e-7);
+        assert_eq!(h.progress(4.5, 402.0).worst_station_k, 19.5);
+        h.restart();
+        h.record(4.2, 402.0, 3e-7);
+        assert_eq!(h.progress(4.2, 402.0).worst_station_k, 3e-7);
+    }
 }

@@ -282,7 +282,9 @@ impl PointSolver {
     /// the continuation in load from a lighter contact (`continuation`); a thermal solve
     /// that diverges with a station of the energy equation left without a root (settled so,
     /// not settling, or rising past `tehl.max_temperature_k`: no runaway then,
-    /// `film/coupling.rs`) is repeated on `tehl.fallback_film_layers` layers (the line solver's
+    /// `film/coupling.rs`; at the last update or at any since the last restart, for a station
+    /// flipping between its root and a rootless point) is repeated on
+    /// `tehl.fallback_film_layers` layers (the line solver's
     /// finer film: a fold of the discrete station, not of the energy balance,
     /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
     pub fn solve(
@@ -296,8 +298,12 @@ impl PointSolver {
         let tolerance = self.cfg.point.tolerance_t_k;
         match self.solve_direct(c, lub, temperature) {
             Err(PointError::ThermalDiverged {
-                station_residual_k, ..
-            }) if station_residual_k > tolerance && layers > self.nz => {
+                station_residual_k,
+                progress,
+                ..
+            }) if station_residual_k.max(progress.worst_station_k) > tolerance
+                && layers > self.nz =>
+            {
                 self.solve_on_finer_film(c, lub, temperature, layers)
             }
             other => other,
