@@ -291,7 +291,10 @@ impl PointSolver {
     /// front out of range (`check_range`); the direct solve, and when it fails numerically
     /// the continuation in load from a lighter contact (`continuation`); a thermal solve
     /// that diverges with a station of the energy equation left without a root (settled so,
-    /// or not settling) is repeated on `tehl.fallback_film_layers` layers (the line solver's
+    /// not settling, or rising past `tehl.max_temperature_k`: no runaway then,
+    /// `film/coupling.rs`; at the last update or at any since the last restart, for a station
+    /// flipping between its root and a rootless point) is repeated on
+    /// `tehl.fallback_film_layers` layers (the line solver's
     /// finer film: a fold of the discrete station, not of the energy balance,
     /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
     pub fn solve(
@@ -305,8 +308,12 @@ impl PointSolver {
         let tolerance = self.cfg.point.tolerance_t_k;
         match self.solve_direct(c, lub, temperature) {
             Err(PointError::ThermalDiverged {
-                station_residual_k, ..
-            }) if station_residual_k > tolerance && layers > self.nz => {
+                station_residual_k,
+                progress,
+                ..
+            }) if station_residual_k.max(progress.worst_station_k) > tolerance
+                && layers > self.nz =>
+            {
                 self.solve_on_finer_film(c, lub, temperature, layers)
             }
             other => other,
