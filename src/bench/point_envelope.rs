@@ -25,7 +25,7 @@ use crate::tehl::reference::{
     barus_lubricant, hamrock_dowson, hertz_point, nijenbanning, nijenbanning_h_c,
     point_contact_for, PointGroups,
 };
-use crate::tehl::{Lubricant, PointContact, PointError, PointProfiles, PointSolver, Temperature};
+use crate::tehl::{Lubricant, PointContact, PointError, PointSolver, Temperature};
 use anyhow::{anyhow, bail};
 use std::path::PathBuf;
 
@@ -179,20 +179,6 @@ fn materials(temperature: Temperature) -> Lubricant {
     Lubricant::new(&cfg, &SolidsConfig::default())
 }
 
-/// The node minimum of the film refined by the parabola through it and its neighbours along
-/// x and along y (the two corrections added: a separable quadratic), m.
-pub fn interpolated_min(pr: &PointProfiles) -> f64 {
-    use crate::tehl::line::parabolic_extremum;
-    let (nx, ny) = (pr.x_m.len(), pr.y_m.len());
-    let at = (0..nx * ny).fold(0, |b, c| if pr.h_m[c] < pr.h_m[b] { c } else { b });
-    let (i, j) = (at % nx, at / nx);
-    let node = pr.h_m[at];
-    let (along_x, _) = parabolic_extremum(&pr.x_m, &pr.h_m[j * nx..(j + 1) * nx], i);
-    let column: Vec<f64> = (0..ny).map(|r| pr.h_m[r * nx + i]).collect();
-    let (along_y, _) = parabolic_extremum(&pr.y_m, &column, j);
-    along_x + along_y - node
-}
-
 /// Solve cell (M, L) of slice (ratio, nodes, temperature) with `solver` (built for `nodes`).
 fn solve_cell(
     solver: &mut PointSolver,
@@ -207,7 +193,7 @@ fn solve_cell(
     let outcome = match solver.solve(&contact, lub, temperature) {
         Ok(s) => Outcome::Converged {
             h_c_m: s.h_c_m,
-            h_min_m: interpolated_min(&solver.profiles()),
+            h_min_m: s.h_min_refined_m,
             cycles: s.cycles,
             continuation_steps: s.continuation_steps,
             retried: s.retried,

@@ -416,6 +416,9 @@ pub struct PointConfig {
     /// wedge–deformation coefficient is at least this, by Jacobi distributive relaxation
     /// below (default 1.0, dimensionless; Venner & Lubrecht).
     pub switch_ratio: f64,
+    /// The switch of the retry (as [`Self::switch_ratio`]; default 0.5: fewer nodes on the
+    /// distributive relaxation; docs/tehl-point.md "Robustness").
+    pub retry_switch_ratio: f64,
     /// Relaxation factor of the rigid-body gap H00 on the load balance, per coarsest-grid
     /// sweep (default 0.05, dimensionless).
     pub load_relaxation: f64,
@@ -471,6 +474,7 @@ impl Default for PointConfig {
             retry_relax_gauss_seidel: 0.3,
             relax_jacobi: 0.4,
             switch_ratio: 1.0,
+            retry_switch_ratio: 0.5,
             load_relaxation: 0.05,
             load_step: true,
             tolerance: 2.0e-5,
@@ -597,6 +601,13 @@ impl PointConfig {
         )?;
         check_range("tehl.point.relax_jacobi", self.relax_jacobi, 0.01, 1.0, "")?;
         check_range("tehl.point.switch_ratio", self.switch_ratio, 0.0, 1.0e3, "")?;
+        check_range(
+            "tehl.point.retry_switch_ratio",
+            self.retry_switch_ratio,
+            0.0,
+            1.0e3,
+            "",
+        )?;
         check_range(
             "tehl.point.coarsest_film_lengths",
             self.coarsest_film_lengths,

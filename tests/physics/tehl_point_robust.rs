@@ -220,6 +220,32 @@ fn the_retry_reaches_a_slow_divergence_and_a_limit_cycle() {
     }
 }
 
+/// The retry's second form (docs/tehl-point.md "Robustness": the switch at
+/// `tehl.point.retry_switch_ratio`): cells that stall under the direct solve and the first
+/// retry alike, and converge with fewer nodes on the distributive relaxation — M 1000, L 1 on
+/// 129 nodes (the heavy isoviscous corner of the full chart; 1 nm of film) and M 500, L 6 on
+/// 65 (the coarse chart). Before the second form both failed; with `retry_switch_ratio` 1
+/// (the second form then only restores the default line factor) M 1000, L 1 still fails and
+/// M 500, L 6 converges through one continuation step (measured).
+#[test]
+fn the_retrys_second_form_reaches_the_heavy_isoviscous_corner() {
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    for (m, l, nodes) in [(1000.0, 1.0, 129), (500.0, 6.0, 65)] {
+        let c = point_contact_for(m, l, 0.02, 1.0);
+        let mut s = solver(nodes);
+        let f = s
+            .solve(&c, &lub, Temperature::Isothermal)
+            .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
+        assert!(f.retried, "M {m} L {l}: converged without the retry");
+        assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
+        assert!(f.h_c_m > 0.0 && f.h_min_refined_m > 0.0, "{f:?}");
+        println!(
+            "M {m} L {l} on {nodes}: {} cycles, {} continuation steps, h_c {:.5e} m",
+            f.cycles, f.continuation_steps, f.h_c_m
+        );
+    }
+}
+
 /// The thermal contact at speed (F 300 N, R 20 mm, u_e 10 m/s, pure rolling) on 65
 /// nodes: it diverged ("too many updates", 20–90 K changes mid-film in the inlet) while the
 /// rows' energy march kept the heat of the side leakage; now it converges, its heat budget

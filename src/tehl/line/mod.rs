@@ -16,7 +16,6 @@ mod reynolds;
 mod solver;
 
 pub use error::LineError;
-pub(crate) use grid::parabolic_extremum;
 pub use ladder::{film_ladder, finer_film, first_film_with, on_film, rule_layers, thermal_loading};
 pub use report::LineReport;
 pub use solver::{FilmProfiles, LineSolution, LineSolver, Start};

@@ -594,6 +594,9 @@ pub(super) struct Multigrid {
     /// The retry after a failed direct solve: the line relaxation at
     /// `tehl.point.retry_relax_gauss_seidel` (stamped on each record).
     pub retry: bool,
+    /// The retry's second form: the switch at `tehl.point.retry_switch_ratio`, the line
+    /// relaxation at its default (stamped on each record as `retry`).
+    pub retry_switch: bool,
 }
 
 /// Cycles of the start on its level (`Multigrid::coarse_start`).
@@ -662,6 +665,7 @@ impl Multigrid {
             load_fraction: 1.0,
             speed_fraction: 1.0,
             retry: false,
+            retry_switch: false,
         }
     }
 
@@ -732,9 +736,14 @@ impl Multigrid {
         self.evaluate(l, lub, ph);
         let (second, cfg) = (self.second_order, &self.cfg);
         let lv = &mut self.levels[l];
-        lv.classify(second, cfg.switch_ratio);
+        let switch = if self.retry_switch {
+            cfg.retry_switch_ratio
+        } else {
+            cfg.switch_ratio
+        };
+        lv.classify(second, switch);
         let scale = self.relax_scale;
-        let gauss_seidel = if self.retry {
+        let gauss_seidel = if self.retry && !self.retry_switch {
             cfg.retry_relax_gauss_seidel
         } else {
             cfg.relax_gauss_seidel
@@ -1042,7 +1051,7 @@ impl Multigrid {
             refused: 0,
             load_fraction: self.load_fraction,
             speed_fraction: self.speed_fraction,
-            retry: self.retry,
+            retry: self.retry || self.retry_switch,
         }
     }
 }

@@ -356,6 +356,7 @@ impl PointSolver {
         self.load_fraction_start = 1.0;
         self.dropped_levels = 0;
         self.mg.retry = false;
+        self.mg.retry_switch = false;
         self.set_stage(1.0);
         match self.solve_isothermal(c, lub) {
             Ok(()) => {}
@@ -366,7 +367,8 @@ impl PointSolver {
     }
 
     /// After the direct solve of `c` failed numerically with `direct`: the direct solve again
-    /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel` (kept for the rest
+    /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel`, then with the
+    /// switch at `tehl.point.retry_switch_ratio` ([`Self::retry_switch`]; kept for the rest
     /// of the solve), then the continuation in load. Measured (docs/tehl-point.md
     /// "Robustness"): the stalls and slow divergences the guards catch are cycles whose line
     /// Gauss–Seidel factor is too large against the Jacobi one — halving both (the guards'
@@ -380,8 +382,29 @@ impl PointSolver {
         self.mg.retry = true;
         self.set_stage(1.0);
         match self.solve_isothermal(c, lub) {
-            Ok(()) => Ok(()),
-            Err(e) if continuable(&e) => self.continuation(c, lub, direct),
+            Ok(()) => return Ok(()),
+            Err(e) if continuable(&e) => {}
+            Err(e) => return Err(e),
+        }
+        if self.retry_switch(c, lub)? {
+            return Ok(());
+        }
+        self.continuation(c, lub, direct)
+    }
+
+    /// The retry's second form, when its first fails numerically: the direct solve with the
+    /// switch at `tehl.point.retry_switch_ratio` and the default line relaxation (measured,
+    /// docs/tehl-point.md "Robustness": the heavy isoviscous corner of the Moes chart, M
+    /// 1000–2000 at L 1–8 on 129 nodes, stalls under both smoothers' factors and converges
+    /// with fewer nodes on the distributive relaxation). Whether it converged; its settings
+    /// stay for the continuation in load (which reaches M 2000 at L 4–8 with them, and not
+    /// with the first form's).
+    fn retry_switch(&mut self, c: &PointContact, lub: &Lubricant) -> Result<bool, PointError> {
+        self.mg.retry_switch = true;
+        self.set_stage(1.0);
+        match self.solve_isothermal(c, lub) {
+            Ok(()) => Ok(true),
+            Err(e) if continuable(&e) => Ok(false),
             Err(e) => Err(e),
         }
     }
