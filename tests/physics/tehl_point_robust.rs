@@ -6,7 +6,9 @@
 use gearsweep::config::{LubricantConfig, SolidsConfig, TehlConfig};
 use gearsweep::tehl::film::closed_form::hertz_point;
 use gearsweep::tehl::reference::{barus_lubricant, hamrock_dowson, point_contact_for, point_draws};
-use gearsweep::tehl::{Lubricant, PointContact, PointError, PointSolver, Temperature};
+use gearsweep::tehl::{
+    Lubricant, PointContact, PointError, PointSolution, PointSolver, Temperature,
+};
 
 fn lubricant() -> Lubricant {
     Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default())
@@ -302,9 +304,16 @@ fn a_rise_with_stations_off_their_roots_is_no_runaway() {
         u_e: 11.4079,
         u_s: 10.3784,
     };
-    let f = solve(&mut s, &c, Temperature::Thermal);
+    let f = converged_on_the_finer_film(&mut s, &c);
+    assert!(f.dt_film_k > 300.0 && f.dt_film_k < 500.0, "{f:?}");
+}
+
+/// The thermal solve of `c`, held to have converged on the 21-layer fallback with its heat
+/// budget closed.
+fn converged_on_the_finer_film(s: &mut PointSolver, c: &PointContact) -> PointSolution {
+    let f = solve(s, c, Temperature::Thermal);
     println!(
-        "draw 21: {} layers, {} updates, {} cycles, film +{:.1} K, h_c {:.4} um",
+        "{} layers, {} updates, {} cycles, film +{:.1} K, h_c {:.4} um",
         f.nodes[2],
         f.thermal_updates,
         f.cycles,
@@ -313,7 +322,7 @@ fn a_rise_with_stations_off_their_roots_is_no_runaway() {
     );
     assert_eq!(f.nodes[2], 21, "{f:?}");
     assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
-    assert!(f.dt_film_k > 300.0 && f.dt_film_k < 500.0, "{f:?}");
+    f
 }
 
 /// Seed 2's draw 7 at half its speeds (F 208.6 N, R_x 9.50 mm, R_y 10.21 mm, u_e 6.97 m/s,
@@ -332,14 +341,5 @@ fn a_station_flipping_at_its_fold_takes_the_finer_film() {
         u_e: 6.96866031826183,
         u_s: 1.5546931319542934,
     };
-    let f = solve(&mut s, &c, Temperature::Thermal);
-    println!(
-        "{} layers, {} updates, film +{:.1} K, h_c {:.4} um",
-        f.nodes[2],
-        f.thermal_updates,
-        f.dt_film_k,
-        f.h_c_m * 1e6
-    );
-    assert_eq!(f.nodes[2], 21, "{f:?}");
-    assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
+    converged_on_the_finer_film(&mut s, &c);
 }
