@@ -1,7 +1,7 @@
 //! The point-contact envelope over the Moes chart (issue 34, docs/tehl-point.md "Envelope over
 //! the Moes chart"): the coarse chart of `gearsweep bench --section point-envelope` (M 5–500 ×
-//! L 2–20, circle, 65 nodes, isothermal) — no NaN and no panic anywhere, the failures only
-//! where the docs list them (M = 500 at L = 2 and 6 on 65 nodes), the converged films against
+//! L 2–20, circle, 65 nodes, isothermal) — no NaN and no panic anywhere, every cell
+//! converged (M = 500 at L = 2 and 6 on 65 nodes failed before), the converged films against
 //! Hamrock–Dowson and Nijenbanning within stated bands. About 6 s on the 2-core machine (two
 //! threads).
 
@@ -49,19 +49,11 @@ fn coarse_moes_chart_converges_and_agrees_with_the_formulas() {
                 }
             }
             Outcome::Refused(e) => panic!("M {} L {} refused: {e}", c.m, c.l),
-            Outcome::Failed(e) => {
-                // M 500 at L 2 and 6: the 65-node grid's stall (both converge on 129 and
-                // 257 nodes; L 6 converged on 65 through the retry while the start film was
-                // the formula's too-thin one, which gave a shorter domain).
-                assert!(
-                    c.m == 500.0 && c.l <= 6.0,
-                    "M {} L {} failed: {e}",
-                    c.m,
-                    c.l
-                );
-                assert!(!e.contains("NaN"), "M {} L {}: {e}", c.m, c.l);
-            }
+            // M 500 at L 2 and 6 failed here (the 65-node grid's stall, L 6 later through
+            // the retry's second form) until the distributive relaxation kept cavitated nodes
+            // at zero (docs/tehl-point.md "Robustness"): every cell converges now
+            Outcome::Failed(e) => panic!("M {} L {} failed: {e}", c.m, c.l),
         }
     }
-    assert!(converged >= 14, "{converged} of 16 converged");
+    assert_eq!(converged, 16, "{converged} of 16 converged");
 }

@@ -223,12 +223,14 @@ fn the_retry_reaches_a_slow_divergence_and_a_limit_cycle() {
 }
 
 /// The retry's second form (docs/tehl-point.md "Robustness": the switch at
-/// `tehl.point.retry_switch_ratio`): cells that stall under the direct solve and the first
-/// retry alike, and converge with fewer nodes on the distributive relaxation — M 1000, L 1 on
-/// 129 nodes (the heavy isoviscous corner of the full chart; 1 nm of film) and M 500, L 6 on
-/// 65 (the coarse chart). Before the second form both failed; with `retry_switch_ratio` 1
-/// (the second form then only restores the default line factor) M 1000, L 1 still fails and
-/// M 500, L 6 converges through one continuation step (measured).
+/// `tehl.point.retry_switch_ratio`) was made for cells that stalled under the direct solve and
+/// the first retry alike and converged with fewer nodes on the distributive relaxation — M
+/// 1000, L 1 on 129 nodes (the heavy isoviscous corner of the full chart; 1 nm of film) and M
+/// 500, L 6 on 65 (the coarse chart). Before the second form both failed; with
+/// `retry_switch_ratio` 1 M 1000, L 1 still failed and M 500, L 6 converged through one
+/// continuation step (measured). Since the distributive relaxation keeps cavitated nodes at
+/// zero ("The cavitation boundary") both converge directly (18 and 32 cycles, where the
+/// second form took 351 and 380): the test holds that they converge, by whatever path.
 #[test]
 fn the_retrys_second_form_reaches_the_heavy_isoviscous_corner() {
     let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
@@ -238,12 +240,44 @@ fn the_retrys_second_form_reaches_the_heavy_isoviscous_corner() {
         let f = s
             .solve(&c, &lub, Temperature::Isothermal)
             .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
-        assert!(f.retried, "M {m} L {l}: converged without the retry");
         assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
         assert!(f.h_c_m > 0.0 && f.h_min_refined_m > 0.0, "{f:?}");
         println!(
             "M {m} L {l} on {nodes}: {} cycles, {} continuation steps, h_c {:.5e} m",
             f.cycles, f.continuation_steps, f.h_c_m
+        );
+    }
+}
+
+/// The heavy isoviscous corner's last failures (docs/tehl-point.md "Robustness", "The
+/// cavitation boundary"): M 2000 at L 1 and 2 on 129 nodes (films of 0.4 and 2.4 nm, p_H 0.21
+/// and 0.42 GPa) and M 500, L 2 on 65 (the coarse chart's one failure). Where the distributive
+/// relaxation reached the exit rim and the side lobes it fed pressure into cavitated nodes and
+/// back, a fixed point off the solution (M 2000, L 1: the residual held at 1e-3, the
+/// continuation stopping at 0.65 of the load). Now the three converge directly — M 2000 in
+/// 150–300 cycles, past `max_cycles` while the residual still halves every 50 cycles — with no
+/// retry and no continuation, every residual of the history finite, the films positive and
+/// the load carried.
+#[test]
+fn the_cavitation_boundary_keeps_the_heavy_isoviscous_corner_converging() {
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    for (m, l, nodes) in [(2000.0, 1.0, 129), (2000.0, 2.0, 129), (500.0, 2.0, 65)] {
+        let c = point_contact_for(m, l, 0.02, 1.0);
+        let mut s = solver(nodes);
+        let f = s
+            .solve(&c, &lub, Temperature::Isothermal)
+            .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
+        assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
+        assert!(!f.retried && f.continuation_steps == 0, "{f:?}");
+        assert!(f.cycles <= 300, "M {m} L {l}: {} cycles", f.cycles);
+        assert!(f.h_c_m > 0.0 && f.h_min_refined_m > 0.0, "{f:?}");
+        assert!(
+            s.history().iter().all(|r| r.residual.is_finite()),
+            "M {m} L {l}: a non-finite residual"
+        );
+        println!(
+            "M {m} L {l} on {nodes}: {} cycles, h_c {:.5e} m, h_min {:.5e} m",
+            f.cycles, f.h_c_m, f.h_min_refined_m
         );
     }
 }

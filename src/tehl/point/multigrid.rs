@@ -24,7 +24,10 @@
 //! deformation) a Jacobi distributive relaxation: the change δ_ij is applied at the node and
 //! −δ_ij/4 at its four neighbours, so that its deformation is local (the discrete Laplacian of
 //! the kernel decays fast), with δ from the equation's response to that pattern. Both are
-//! under-relaxed; P is projected onto P ≥ 0. H00 is relaxed on the load balance on the
+//! under-relaxed; P is projected onto P ≥ 0. Cavitation: a node at P = 0 whose equation asks
+//! for a negative pressure is left out of the line systems and takes no distributive change,
+//! and a node at P = 0 takes no share of its neighbours' distributive changes unless it has
+//! one of its own (`Level::jacobi_distributive`). H00 is relaxed on the load balance on the
 //! coarsest grid only; the FAS right-hand side of the load carries the finer grids' defect.
 //!
 //! The load step (`Multigrid::balance_load`, `tehl.point.load_step`): after each cycle on the
@@ -70,6 +73,10 @@ const H_FLOOR: f64 = 1e-3;
 
 /// The history has room for this many solves' cycles (a continuation's stages).
 const HISTORY_STAGES: usize = 8;
+
+/// A run of cycles may go on to this multiple of `tehl.point.max_cycles` while it still
+/// converges (`PointSolver::converge`).
+pub(super) const MAX_CYCLES_EXTENSION: usize = 2;
 
 /// Scales and physics of the current contact, shared by every level.
 #[derive(Debug, Clone, Copy)]
@@ -508,7 +515,16 @@ impl Level {
         }
     }
 
-    /// Jacobi distributive relaxation of the Jacobi nodes (simultaneous).
+    /// Jacobi distributive relaxation of the Jacobi nodes (simultaneous), with the
+    /// cavitation of the line relaxation: a cavitated node (P = 0, its equation asking for a
+    /// negative pressure) takes no change of its own, and a node at P = 0 without a change
+    /// of its own (a line Gauss–Seidel node or a cavitated one) takes no share of its
+    /// neighbours' changes. Without either, where the distributive nodes reach the
+    /// cavitation boundary (the heavy isoviscous corner, M 2000 at L 1–2 on 129 nodes: the
+    /// exit rim and the side lobes, their film 0.05–0.3 H_ref) the iteration held a fixed
+    /// point off the solution — a cavitated node's negative change put pressure back into
+    /// its pressurised neighbours, and the neighbours' negative changes put pressure into
+    /// the cavitated ones, whose residual then counted (docs/tehl-point.md "Robustness").
     fn jacobi_distributive(&mut self, second: bool, omega: f64) {
         let (nx, ny) = (self.nx, self.ny);
         let mut any = false;
@@ -520,6 +536,10 @@ impl Level {
                     continue;
                 }
                 let r = self.f[c] - self.operator(i, j, second);
+                if self.p[c] <= 0.0 && r > 0.0 {
+                    // cavitated: δ = r/A < 0 would make P negative
+                    continue;
+                }
                 let a = self.distributive_coefficient(c, i, second);
                 let d = omega * r / a;
                 if a < 0.0 && d.is_finite() {
@@ -535,6 +555,9 @@ impl Level {
             for i in 1..nx - 1 {
                 let c = j * nx + i;
                 let d = &self.delta;
+                if d[c] == 0.0 && self.p[c] <= 0.0 {
+                    continue;
+                }
                 let change =
                     d[c] - self.wx * (d[c - 1] + d[c + 1]) - self.wy * (d[c - nx] + d[c + nx]);
                 if change != 0.0 {
@@ -651,7 +674,9 @@ impl Multigrid {
             col: Column::new(nz),
             work_units: 0.0,
             history: Vec::with_capacity(
-                HISTORY_STAGES * (cfg.max_cycles + 16 * cfg.fmg_cycles * depth) + 64,
+                HISTORY_STAGES
+                    * (MAX_CYCLES_EXTENSION * cfg.max_cycles + 16 * cfg.fmg_cycles * depth)
+                    + 64,
             ),
             gamma: cfg.cycle_index,
             first: 0,

@@ -40,7 +40,7 @@
 
 use super::error::PointError;
 use super::extrema;
-use super::multigrid::{central_value, CycleRecord, Multigrid, Physics};
+use super::multigrid::{central_value, CycleRecord, Multigrid, Physics, MAX_CYCLES_EXTENSION};
 use crate::config::{Rheology, TehlConfig};
 use crate::tehl::film::closed_form::{hertz_point, nijenbanning_h_c};
 use crate::tehl::film::coupling::{self, Coupling, CouplingParams};
@@ -64,6 +64,12 @@ const START_FILM_MIN: f64 = 0.1;
 /// Up-front limits (`check_range`): Hertz pressure, Pa, and Moes M.
 pub const MAX_HERTZ_PA: f64 = 3.5e9;
 pub const MAX_MOES_M: f64 = 5000.0;
+
+/// Past `tehl.point.max_cycles` (up to [`MAX_CYCLES_EXTENSION`] times it) a run of cycles goes
+/// on while its residual is below `PROGRESS_RATIO` of the one `PROGRESS_WINDOW` cycles before
+/// (`PointSolver::converge`; a stall stops at `max_cycles` as before).
+const PROGRESS_WINDOW: usize = 50;
+const PROGRESS_RATIO: f64 = 0.5;
 
 /// The continuation in load: the lightest start fraction, the first step's ratio and the
 /// smallest ratio a failed step may be cut to.
@@ -556,7 +562,13 @@ impl PointSolver {
     }
 
     /// Guarded V-cycles on the finest grid until converged, at least `min` and at most `max`
-    /// (counted in `cycles`); `dt` is the last temperature change, for the error.
+    /// (counted in `cycles`) — and past `max` (a run of at least [`PROGRESS_WINDOW`] cycles,
+    /// the direct solve's and a continuation stage's `tehl.point.max_cycles`; not the few
+    /// after a temperature update), up to [`MAX_CYCLES_EXTENSION`] × `max`, while the
+    /// residual still falls below [`PROGRESS_RATIO`] of the one [`PROGRESS_WINDOW`] cycles
+    /// before (a slow convergence, not a stall: M 2000 at L 1–2 on 129 nodes converge in
+    /// 163–170 cycles, docs/tehl-point.md "Robustness"); `dt` is the last temperature
+    /// change, for the error.
     pub(super) fn converge(
         &mut self,
         lub: &Lubricant,
@@ -567,8 +579,20 @@ impl PointSolver {
         let mut rec = self.mg.measure(top, lub, &self.ph);
         self.mg.clear_best();
         let cap = self.cfg.point.load_step.then_some(LOAD_STEP_CAP);
-        for done in 0..max {
+        // the residual after each of the last PROGRESS_WINDOW cycles, at `done % window`
+        let mut window = [f64::INFINITY; PROGRESS_WINDOW];
+        let limit = if max >= PROGRESS_WINDOW {
+            MAX_CYCLES_EXTENSION * max
+        } else {
+            max
+        };
+        for done in 0..limit {
             if done >= min && self.is_converged(&rec) {
+                break;
+            }
+            let before = std::mem::replace(&mut window[done % PROGRESS_WINDOW], rec.residual);
+            let falling = rec.residual < PROGRESS_RATIO * before;
+            if done >= max && !falling {
                 break;
             }
             rec = match self.mg.guarded_cycle(top, lub, &self.ph, rec.residual, cap) {
