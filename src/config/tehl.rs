@@ -396,7 +396,9 @@ pub struct PointConfig {
     /// Cycles on each level of the full-multigrid start (default 2).
     pub fmg_cycles: usize,
     /// Cycles on the finest grid at most, after the full-multigrid start (default 150; a
-    /// heavily loaded contact on fewer levels takes about 60).
+    /// heavily loaded contact on fewer levels takes about 60); a run still converging — its
+    /// residual below half the one 50 cycles before — goes on up to twice this
+    /// (`PointSolver::converge`; M 2000 at L 1–2 on 129 nodes take 163–170).
     pub max_cycles: usize,
     /// Relaxation sweeps before the coarse-grid correction (default 2).
     pub pre_sweeps: usize,

@@ -401,10 +401,11 @@ impl PointSolver {
     /// The retry's second form, when its first fails numerically: the direct solve with the
     /// switch at `tehl.point.retry_switch_ratio` and the default line relaxation (measured,
     /// docs/tehl-point.md "Robustness": the heavy isoviscous corner of the Moes chart, M
-    /// 1000–2000 at L 1–8 on 129 nodes, stalls under both smoothers' factors and converges
-    /// with fewer nodes on the distributive relaxation). Whether it converged; its settings
-    /// stay for the continuation in load (which reaches M 2000 at L 4–8 with them, and not
-    /// with the first form's).
+    /// 1000–2000 at L 1–8 on 129 nodes, stalled under both smoothers' factors and converged
+    /// with fewer nodes on the distributive relaxation; since the distributive relaxation
+    /// keeps cavitated nodes at zero those cells converge directly; it is kept for what still
+    /// fails the first form). Whether it converged; its settings stay for the continuation
+    /// in load.
     fn retry_switch(&mut self, c: &PointContact, lub: &Lubricant) -> Result<bool, PointError> {
         self.mg.retry_switch = true;
         self.set_stage(1.0);
