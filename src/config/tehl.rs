@@ -398,7 +398,7 @@ pub struct PointConfig {
     /// Cycles on the finest grid at most, after the full-multigrid start (default 150; a
     /// heavily loaded contact on fewer levels takes about 60); a run still converging — its
     /// residual below half the one 50 cycles before — goes on up to twice this
-    /// (`PointSolver::converge`; M 2000 at L 1–2 on 129 nodes take 163–170).
+    /// (`PointSolver::converge`; M 500, L 6 on 65 nodes takes 151).
     pub max_cycles: usize,
     /// Relaxation sweeps before the coarse-grid correction (default 2).
     pub pre_sweeps: usize,

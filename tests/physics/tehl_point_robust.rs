@@ -228,9 +228,9 @@ fn the_retry_reaches_a_slow_divergence_and_a_limit_cycle() {
 /// 1000, L 1 on 129 nodes (the heavy isoviscous corner of the full chart; 1 nm of film) and M
 /// 500, L 6 on 65 (the coarse chart). Before the second form both failed; with
 /// `retry_switch_ratio` 1 M 1000, L 1 still failed and M 500, L 6 converged through one
-/// continuation step (measured). Since the distributive relaxation keeps cavitated nodes at
-/// zero ("The cavitation boundary") both converge directly (18 and 32 cycles, where the
-/// second form took 351 and 380): the test holds that they converge, by whatever path.
+/// continuation step (measured). Since the retry's distributive relaxation keeps cavitated nodes
+/// at zero and a converging run may go past `max_cycles` ("The cavitation boundary") they
+/// take other paths: the test holds that they converge, by whatever path.
 #[test]
 fn the_retrys_second_form_reaches_the_heavy_isoviscous_corner() {
     let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
@@ -254,10 +254,10 @@ fn the_retrys_second_form_reaches_the_heavy_isoviscous_corner() {
 /// and 0.42 GPa) and M 500, L 2 on 65 (the coarse chart's one failure). Where the distributive
 /// relaxation reached the exit rim and the side lobes it fed pressure into cavitated nodes and
 /// back, a fixed point off the solution (M 2000, L 1: the residual held at 1e-3, the
-/// continuation stopping at 0.65 of the load). Now the three converge directly — M 2000 in
-/// 150–300 cycles, past `max_cycles` while the residual still halves every 50 cycles — with no
-/// retry and no continuation, every residual of the history finite, the films positive and
-/// the load carried.
+/// continuation stopping at 0.65 of the load). Now the retry keeps cavitated nodes at zero
+/// (the direct solve does not: as its default the rule slowed ordinary heavy draws, 4 → 59
+/// cycles) and the three converge through it — 184–617 cycles in all, no continuation —
+/// every residual of the history finite, the films positive and the load carried.
 #[test]
 fn the_cavitation_boundary_keeps_the_heavy_isoviscous_corner_converging() {
     let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
@@ -268,8 +268,8 @@ fn the_cavitation_boundary_keeps_the_heavy_isoviscous_corner_converging() {
             .solve(&c, &lub, Temperature::Isothermal)
             .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
         assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
-        assert!(!f.retried && f.continuation_steps == 0, "{f:?}");
-        assert!(f.cycles <= 300, "M {m} L {l}: {} cycles", f.cycles);
+        assert!(f.retried && f.continuation_steps == 0, "{f:?}");
+        assert!(f.cycles <= 800, "M {m} L {l}: {} cycles", f.cycles);
         assert!(f.h_c_m > 0.0 && f.h_min_refined_m > 0.0, "{f:?}");
         assert!(
             s.history().iter().all(|r| r.residual.is_finite()),

@@ -25,9 +25,9 @@
 //! −δ_ij/4 at its four neighbours, so that its deformation is local (the discrete Laplacian of
 //! the kernel decays fast), with δ from the equation's response to that pattern. Both are
 //! under-relaxed; P is projected onto P ≥ 0. Cavitation: a node at P = 0 whose equation asks
-//! for a negative pressure is left out of the line systems and takes no distributive change,
-//! and a node at P = 0 takes no share of its neighbours' distributive changes unless it has
-//! one of its own (`Level::jacobi_distributive`). H00 is relaxed on the load balance on the
+//! for a negative pressure is left out of the line systems; on the retry it also takes no
+//! distributive change, and a node at P = 0 takes no share of its neighbours' distributive
+//! changes unless it has one of its own (`Level::jacobi_distributive`). H00 is relaxed on the load balance on the
 //! coarsest grid only; the FAS right-hand side of the load carries the finer grids' defect.
 //!
 //! The load step (`Multigrid::balance_load`, `tehl.point.load_step`): after each cycle on the
@@ -515,8 +515,8 @@ impl Level {
         }
     }
 
-    /// Jacobi distributive relaxation of the Jacobi nodes (simultaneous), with the
-    /// cavitation of the line relaxation: a cavitated node (P = 0, its equation asking for a
+    /// Jacobi distributive relaxation of the Jacobi nodes (simultaneous); with `cavitation`
+    /// (the retry's, `Multigrid::retry`) the cavitation of the line relaxation: a cavitated node (P = 0, its equation asking for a
     /// negative pressure) takes no change of its own, and a node at P = 0 without a change
     /// of its own (a line Gauss–Seidel node or a cavitated one) takes no share of its
     /// neighbours' changes. Without either, where the distributive nodes reach the
@@ -525,7 +525,9 @@ impl Level {
     /// point off the solution — a cavitated node's negative change put pressure back into
     /// its pressurised neighbours, and the neighbours' negative changes put pressure into
     /// the cavitated ones, whose residual then counted (docs/tehl-point.md "Robustness").
-    fn jacobi_distributive(&mut self, second: bool, omega: f64) {
+    /// Only on the retry: as the default it slowed ordinary heavy contacts (seed 1's draw 9,
+    /// 2.53 GPa, M 376: 4 → 59 cycles on 257 nodes; the 40 draws' 513/257 cost 4.19× → 5.14×).
+    fn jacobi_distributive(&mut self, second: bool, omega: f64, cavitation: bool) {
         let (nx, ny) = (self.nx, self.ny);
         let mut any = false;
         self.delta.fill(0.0);
@@ -536,7 +538,7 @@ impl Level {
                     continue;
                 }
                 let r = self.f[c] - self.operator(i, j, second);
-                if self.p[c] <= 0.0 && r > 0.0 {
+                if cavitation && self.p[c] <= 0.0 && r > 0.0 {
                     // cavitated: δ = r/A < 0 would make P negative
                     continue;
                 }
@@ -555,7 +557,7 @@ impl Level {
             for i in 1..nx - 1 {
                 let c = j * nx + i;
                 let d = &self.delta;
-                if d[c] == 0.0 && self.p[c] <= 0.0 {
+                if cavitation && d[c] == 0.0 && self.p[c] <= 0.0 {
                     continue;
                 }
                 let change =
@@ -776,7 +778,7 @@ impl Multigrid {
         lv.gauss_seidel_lines(second, scale * gauss_seidel);
         lv.film(ph);
         refresh_couette(lv);
-        lv.jacobi_distributive(second, scale * cfg.relax_jacobi);
+        lv.jacobi_distributive(second, scale * cfg.relax_jacobi, self.retry);
         let finest = self.levels[self.levels.len() - 1].p.len() as f64;
         self.work_units += self.levels[l].p.len() as f64 / finest;
     }

@@ -373,7 +373,8 @@ impl PointSolver {
     }
 
     /// After the direct solve of `c` failed numerically with `direct`: the direct solve again
-    /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel`, then with the
+    /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel` and cavitated nodes kept at
+    /// zero by the distributive relaxation (`Level::jacobi_distributive`), then with the
     /// switch at `tehl.point.retry_switch_ratio` ([`Self::retry_switch`]; kept for the rest
     /// of the solve), then the continuation in load. Measured (docs/tehl-point.md
     /// "Robustness"): the stalls and slow divergences the guards catch are cycles whose line
@@ -402,9 +403,9 @@ impl PointSolver {
     /// switch at `tehl.point.retry_switch_ratio` and the default line relaxation (measured,
     /// docs/tehl-point.md "Robustness": the heavy isoviscous corner of the Moes chart, M
     /// 1000–2000 at L 1–8 on 129 nodes, stalled under both smoothers' factors and converged
-    /// with fewer nodes on the distributive relaxation; since the distributive relaxation
-    /// keeps cavitated nodes at zero those cells converge directly; it is kept for what still
-    /// fails the first form). Whether it converged; its settings stay for the continuation
+    /// with fewer nodes on the distributive relaxation; since the retry's distributive
+    /// relaxation keeps cavitated nodes at zero, the retry's first form reaches M 2000 at L 1–2;
+    /// the second is kept for what still fails the first). Whether it converged; its settings stay for the continuation
     /// in load.
     fn retry_switch(&mut self, c: &PointContact, lub: &Lubricant) -> Result<bool, PointError> {
         self.mg.retry_switch = true;
@@ -567,8 +568,8 @@ impl PointSolver {
     /// the direct solve's and a continuation stage's `tehl.point.max_cycles`; not the few
     /// after a temperature update), up to [`MAX_CYCLES_EXTENSION`] × `max`, while the
     /// residual still falls below [`PROGRESS_RATIO`] of the one [`PROGRESS_WINDOW`] cycles
-    /// before (a slow convergence, not a stall: M 2000 at L 1–2 on 129 nodes converge in
-    /// 163–170 cycles, docs/tehl-point.md "Robustness"); `dt` is the last temperature
+    /// before (a slow convergence, not a stall: M 500, L 6 on 65 nodes converges in 151
+    /// cycles, docs/tehl-point.md "Robustness"); `dt` is the last temperature
     /// change, for the error.
     pub(super) fn converge(
         &mut self,
