@@ -43,6 +43,20 @@ fn solve(s: &mut PointSolver, c: &PointContact, t: Temperature) -> gearsweep::te
     }
 }
 
+/// The Moes chart's cell (M, L) on a circle of R_x 20 mm with the Barus lubricant, solved
+/// isothermal on `nodes` nodes: the solution (converged to the tolerances, the load carried)
+/// and the solver, whose history the caller may read; panics with the error when it fails.
+fn solve_cell(m: f64, l: f64, nodes: usize) -> (gearsweep::tehl::PointSolution, PointSolver) {
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    let c = point_contact_for(m, l, 0.02, 1.0);
+    let mut s = solver(nodes);
+    let f = s
+        .solve(&c, &lub, Temperature::Isothermal)
+        .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
+    assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
+    (f, s)
+}
+
 /// The isothermal contacts (NaN from the full-multigrid start at 65 and 129 nodes,
 /// the 150-cycle stall at R = 10 mm, the failure at F = 1000 N) converge at 65 and 129 nodes,
 /// and on 129 nodes h_c is within Hamrock–Dowson's band (all are inside its fitted range,
@@ -193,15 +207,9 @@ fn out_of_range_contacts_are_refused_up_front() {
 /// and M 500, L 20 is the chart's cell that needs the retry, on 129 and 257 nodes.
 #[test]
 fn the_retry_reaches_a_slow_divergence_and_a_limit_cycle() {
-    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
     for (m, l, nodes) in [(500.0, 20.0, 129), (500.0, 20.0, 257)] {
-        let c = point_contact_for(m, l, 0.02, 1.0);
-        let mut s = solver(nodes);
-        let f = s
-            .solve(&c, &lub, Temperature::Isothermal)
-            .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
+        let (f, s) = solve_cell(m, l, nodes);
         assert!(f.retried, "M {m} L {l}: converged without the retry");
-        assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
         let finest: Vec<f64> = s
             .history()
             .iter()
@@ -233,14 +241,8 @@ fn the_retry_reaches_a_slow_divergence_and_a_limit_cycle() {
 /// take other paths: the test holds that they converge, by whatever path.
 #[test]
 fn the_retrys_second_form_reaches_the_heavy_isoviscous_corner() {
-    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
     for (m, l, nodes) in [(1000.0, 1.0, 129), (500.0, 6.0, 65)] {
-        let c = point_contact_for(m, l, 0.02, 1.0);
-        let mut s = solver(nodes);
-        let f = s
-            .solve(&c, &lub, Temperature::Isothermal)
-            .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
-        assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
+        let (f, _) = solve_cell(m, l, nodes);
         assert!(f.h_c_m > 0.0 && f.h_min_refined_m > 0.0, "{f:?}");
         println!(
             "M {m} L {l} on {nodes}: {} cycles, {} continuation steps, h_c {:.5e} m",
@@ -260,14 +262,8 @@ fn the_retrys_second_form_reaches_the_heavy_isoviscous_corner() {
 /// every residual of the history finite, the films positive and the load carried.
 #[test]
 fn the_cavitation_boundary_keeps_the_heavy_isoviscous_corner_converging() {
-    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
     for (m, l, nodes) in [(2000.0, 1.0, 129), (2000.0, 2.0, 129), (500.0, 2.0, 65)] {
-        let c = point_contact_for(m, l, 0.02, 1.0);
-        let mut s = solver(nodes);
-        let f = s
-            .solve(&c, &lub, Temperature::Isothermal)
-            .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
-        assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{f:?}");
+        let (f, s) = solve_cell(m, l, nodes);
         assert!(f.retried && f.continuation_steps == 0, "{f:?}");
         assert!(f.cycles <= 800, "M {m} L {l}: {} cycles", f.cycles);
         assert!(f.h_c_m > 0.0 && f.h_min_refined_m > 0.0, "{f:?}");

@@ -404,9 +404,9 @@ impl PointSolver {
     /// docs/tehl-point.md "Robustness": the heavy isoviscous corner of the Moes chart, M
     /// 1000–2000 at L 1–8 on 129 nodes, stalled under both smoothers' factors and converged
     /// with fewer nodes on the distributive relaxation; since the retry's distributive
-    /// relaxation keeps cavitated nodes at zero, the retry's first form reaches M 2000 at L 1–2;
-    /// the second is kept for what still fails the first). Whether it converged; its settings stay for the continuation
-    /// in load.
+    /// relaxation keeps cavitated nodes at zero, the retry's first form reaches M 2000 at L
+    /// 1–2; the second is kept for what still fails the first). Whether it converged; its
+    /// settings stay for the continuation in load.
     fn retry_switch(&mut self, c: &PointContact, lub: &Lubricant) -> Result<bool, PointError> {
         self.mg.retry_switch = true;
         self.set_stage(1.0);
