@@ -21,6 +21,7 @@
 use super::env;
 use crate::config::{SolidsConfig, TehlConfig};
 use crate::plot::point_envelope::{self as figure, EnvelopeFigure};
+use crate::tehl::point::MIN_FILM_NODES;
 use crate::tehl::reference::{
     barus_lubricant, hamrock_dowson, hertz_point, nijenbanning, nijenbanning_h_c,
     point_contact_for, PointGroups,
@@ -110,6 +111,8 @@ pub enum Outcome {
         continuation_steps: usize,
         /// The direct solve failed and the retry reached the contact (`PointSolution::retried`).
         retried: bool,
+        /// Nodes per outlet film length (`PointSolution::film_nodes`).
+        film_nodes: f64,
     },
     /// Refused up front (out of range).
     Refused(String),
@@ -197,6 +200,7 @@ fn solve_cell(
             cycles: s.cycles,
             continuation_steps: s.continuation_steps,
             retried: s.retried,
+            film_nodes: s.film_nodes,
         },
         Err(e @ PointError::OutOfRange { .. }) => Outcome::Refused(e.to_string()),
         Err(e) => Outcome::Failed(e.to_string()),
@@ -316,9 +320,9 @@ pub fn report(chart: &Chart, cells: &[Cell]) -> String {
         );
         let _ = writeln!(
             out,
-            "| M | L | F N | u_e m/s | p_H GPa | result | h_c μm | h_min μm | h_c vs Nijenbanning | h_c vs HD | h_min vs HD |"
+            "| M | L | F N | u_e m/s | p_H GPa | result | h_c μm | h_min μm | film nodes | h_c vs Nijenbanning | h_c vs HD | h_min vs HD |"
         );
-        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|");
         for c in slice {
             let head = format!(
                 "| {} | {} | {} | {} | {:.3} |",
@@ -335,6 +339,7 @@ pub fn report(chart: &Chart, cells: &[Cell]) -> String {
                     cycles,
                     continuation_steps,
                     retried,
+                    film_nodes,
                 } => {
                     converged += 1;
                     nij.push(h_c_m / c.nij_m);
@@ -358,18 +363,19 @@ pub fn report(chart: &Chart, cells: &[Cell]) -> String {
                     };
                     let _ = writeln!(
                         out,
-                        "{head} converged, {cycles} cycles{cont} | {:.5} | {:.5} | {} | {vs_hd_c} | {vs_hd_min} |",
+                        "{head} converged, {cycles} cycles{cont} | {:.5} | {:.5} | {film_nodes:.1}{} | {} | {vs_hd_c} | {vs_hd_min} |",
                         h_c_m * 1e6,
                         h_min_m * 1e6,
+                        if *film_nodes < MIN_FILM_NODES { " (too few)" } else { "" },
                         pct(*h_c_m, c.nij_m)
                     );
                 }
                 Outcome::Refused(e) => {
                     refused += 1;
-                    let _ = writeln!(out, "{head} refused: {e} | | | | | |");
+                    let _ = writeln!(out, "{head} refused: {e} | | | | | | |");
                 }
                 Outcome::Failed(e) => {
-                    let _ = writeln!(out, "{head} failed: {e} | | | | | |");
+                    let _ = writeln!(out, "{head} failed: {e} | | | | | | |");
                 }
             }
         }

@@ -113,3 +113,56 @@ fn bad_lubricant_value_names_the_key() {
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("lubricant.eta0_pa_s"), "{err}");
 }
+
+/// A heavy point contact on a coarse grid: the report says the grid does not carry the film
+/// and names the one that would (3.5 nodes per film length on 65: 257 nodes), in the text
+/// and the JSON; the default grid of a lighter contact carries it and says nothing.
+#[test]
+fn point_report_names_the_grid_a_thin_film_needs() {
+    let heavy = [
+        "tehl",
+        "point",
+        "--load-n",
+        "1000",
+        "--rx-mm",
+        "20",
+        "--ry-mm",
+        "20",
+        "--ue",
+        "2",
+        "--isothermal",
+        "--set",
+        "tehl.point.nodes=65",
+    ];
+    let out = succeeds(gearsweep().args(heavy));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("WARNING") && text.contains("--set tehl.point.nodes=257"),
+        "{text}"
+    );
+    let out = succeeds(gearsweep().args(heavy).arg("--json"));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let film = v["grid"]["film_nodes"].as_f64().unwrap();
+    assert!((2.0..5.0).contains(&film), "{film}");
+    assert_eq!(v["grid"]["nodes_for_film"], 257);
+    let bound = v["grid"]["h_c_error_bound_percent"].as_f64().unwrap();
+    assert!(bound > 40.0 && bound <= 50.0, "{bound}");
+    let light = [
+        "tehl",
+        "point",
+        "--load-n",
+        "30",
+        "--rx-mm",
+        "20",
+        "--ry-mm",
+        "20",
+        "--ue",
+        "2",
+        "--isothermal",
+        "--json",
+    ];
+    let out = succeeds(gearsweep().args(light));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["grid"]["film_nodes"].as_f64().unwrap() >= 10.0, "{v}");
+    assert_eq!(v["grid"]["nodes_for_film"], 129);
+}

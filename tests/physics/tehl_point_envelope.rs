@@ -57,3 +57,43 @@ fn coarse_moes_chart_converges_and_agrees_with_the_formulas() {
     }
     assert_eq!(converged, 16, "{converged} of 16 converged");
 }
+
+/// The film-resolution bound (`film_error_bound`, docs/tehl-point.md "Films the grid cannot
+/// carry") holds against the grid limit: at M 500, L 12 and M 2000, L 10 (circle,
+/// isothermal) h_c on 129 and 257 nodes is below the Richardson extrapolation of 257 and 513
+/// nodes (second order) by no more than the bound at its own nodes per film length, and by
+/// at least a fifth of it (the bound is not vacuous where the load is heavy: measured 0.54
+/// and 0.60 of it at M 500, 0.64 and 0.79 at M 2000). About 70 s.
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn the_film_resolution_bound_holds_against_the_grid_limit() {
+    use gearsweep::config::{SolidsConfig, TehlConfig};
+    use gearsweep::tehl::point::film_error_bound;
+    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
+    use gearsweep::tehl::{Lubricant, PointSolver, Temperature};
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    for (m, l) in [(500.0, 12.0), (2000.0, 10.0)] {
+        let c = point_contact_for(m, l, 0.02, 1.0);
+        let films: Vec<(f64, f64)> = [129usize, 257, 513]
+            .iter()
+            .map(|&nodes| {
+                let mut cfg = TehlConfig::default();
+                cfg.point.nodes = nodes;
+                let s = PointSolver::new(&cfg)
+                    .solve(&c, &lub, Temperature::Isothermal)
+                    .unwrap_or_else(|e| panic!("M {m} L {l} on {nodes}: {e}"));
+                (s.h_c_m, s.film_nodes)
+            })
+            .collect();
+        let limit = films[2].0 + (films[2].0 - films[1].0) / 3.0;
+        for &(h, n) in &films[..2] {
+            let short = (limit - h) / limit;
+            let bound = film_error_bound(n);
+            assert!(
+                short <= bound && short >= 0.2 * bound,
+                "M {m} L {l}: {n:.1} nodes per film length, h_c {h:e} short of the limit \
+                 {limit:e} by {short:.4}, bound {bound:.4}"
+            );
+        }
+    }
+}

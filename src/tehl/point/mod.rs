@@ -14,4 +14,5 @@ mod solver;
 pub use error::PointError;
 pub use multigrid::CycleRecord;
 pub use report::{FilmMinimum, GridUsed, PointReport};
+pub use solver::{film_error_bound, nodes_for_film, FILM_ERROR_COEFFICIENT, MIN_FILM_NODES};
 pub use solver::{PointProfiles, PointSolution, PointSolver};

@@ -516,10 +516,10 @@ impl Level {
     }
 
     /// Jacobi distributive relaxation of the Jacobi nodes (simultaneous); with `cavitation`
-    /// (the retry's, `Multigrid::retry`) the cavitation of the line relaxation: a cavitated node (P = 0, its equation asking for a
-    /// negative pressure) takes no change of its own, and a node at P = 0 without a change
-    /// of its own (a line Gauss–Seidel node or a cavitated one) takes no share of its
-    /// neighbours' changes. Without either, where the distributive nodes reach the
+    /// (the retry's, `SolveForm::is_retry`) the cavitation of the line relaxation: a
+    /// cavitated node (P = 0, its equation asking for a negative pressure) takes no change
+    /// of its own, and a node at P = 0 without a change of its own (a line Gauss–Seidel
+    /// node or a cavitated one) takes no share of its neighbours' changes. Without either, where the distributive nodes reach the
     /// cavitation boundary (the heavy isoviscous corner, M 2000 at L 1–2 on 129 nodes: the
     /// exit rim and the side lobes, their film 0.05–0.3 H_ref) the iteration held a fixed
     /// point off the solution — a cavitated node's negative change put pressure back into
@@ -616,12 +616,47 @@ pub(super) struct Multigrid {
     /// The load and speed fractions of the current stage (stamped on each record).
     pub load_fraction: f64,
     pub speed_fraction: f64,
-    /// The retry after a failed direct solve: the line relaxation at
-    /// `tehl.point.retry_relax_gauss_seidel` (stamped on each record).
-    pub retry: bool,
+    /// How the cycles relax: the direct solve or a form of the retry (stamped on each
+    /// record as `retry`).
+    pub form: SolveForm,
+}
+
+/// The smoothing settings of a solve: the direct one, then the two forms of the retry after
+/// a failed direct solve (`solver.rs`, docs/tehl-point.md "Robustness").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum SolveForm {
+    /// The configured smoothers.
+    Direct,
+    /// The line relaxation at `tehl.point.retry_relax_gauss_seidel`, the distributive
+    /// relaxation keeping cavitated nodes at zero ([`Level::jacobi_distributive`]).
+    Retry,
     /// The retry's second form: the switch at `tehl.point.retry_switch_ratio`, the line
-    /// relaxation at its default (stamped on each record as `retry`).
-    pub retry_switch: bool,
+    /// relaxation at its default, cavitated nodes kept at zero.
+    RetrySwitch,
+}
+
+impl SolveForm {
+    /// The ratio ε/h² below which a node relaxes by the distributive Jacobi.
+    fn switch_ratio(self, cfg: &PointConfig) -> f64 {
+        match self {
+            SolveForm::RetrySwitch => cfg.retry_switch_ratio,
+            _ => cfg.switch_ratio,
+        }
+    }
+
+    /// The line Gauss–Seidel factor.
+    fn line_factor(self, cfg: &PointConfig) -> f64 {
+        match self {
+            SolveForm::Retry => cfg.retry_relax_gauss_seidel,
+            _ => cfg.relax_gauss_seidel,
+        }
+    }
+
+    /// Whether this is a form of the retry (its distributive relaxation keeps cavitated
+    /// nodes at zero).
+    pub fn is_retry(self) -> bool {
+        self != SolveForm::Direct
+    }
 }
 
 /// Cycles of the start on its level (`Multigrid::coarse_start`).
@@ -691,8 +726,7 @@ impl Multigrid {
             best: f64::INFINITY,
             load_fraction: 1.0,
             speed_fraction: 1.0,
-            retry: false,
-            retry_switch: false,
+            form: SolveForm::Direct,
         }
     }
 
@@ -763,22 +797,13 @@ impl Multigrid {
         self.evaluate(l, lub, ph);
         let (second, cfg) = (self.second_order, &self.cfg);
         let lv = &mut self.levels[l];
-        let switch = if self.retry_switch {
-            cfg.retry_switch_ratio
-        } else {
-            cfg.switch_ratio
-        };
-        lv.classify(second, switch);
+        let form = self.form;
+        lv.classify(second, form.switch_ratio(cfg));
         let scale = self.relax_scale;
-        let gauss_seidel = if self.retry && !self.retry_switch {
-            cfg.retry_relax_gauss_seidel
-        } else {
-            cfg.relax_gauss_seidel
-        };
-        lv.gauss_seidel_lines(second, scale * gauss_seidel);
+        lv.gauss_seidel_lines(second, scale * form.line_factor(cfg));
         lv.film(ph);
         refresh_couette(lv);
-        lv.jacobi_distributive(second, scale * cfg.relax_jacobi, self.retry);
+        lv.jacobi_distributive(second, scale * cfg.relax_jacobi, form.is_retry());
         let finest = self.levels[self.levels.len() - 1].p.len() as f64;
         self.work_units += self.levels[l].p.len() as f64 / finest;
     }
@@ -1078,7 +1103,7 @@ impl Multigrid {
             refused: 0,
             load_fraction: self.load_fraction,
             speed_fraction: self.speed_fraction,
-            retry: self.retry || self.retry_switch,
+            retry: self.form.is_retry(),
         }
     }
 }

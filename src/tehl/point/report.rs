@@ -4,7 +4,7 @@
 //! the isothermal formulas of Hamrock–Dowson and Nijenbanning.
 
 use super::multigrid::CycleRecord;
-use super::solver::PointSolution;
+use super::solver::{film_error_bound, nodes_for_film, PointSolution, MIN_FILM_NODES};
 use crate::tehl::film::{rheology_name, FilmResult, Lubricant, ReportSummary, Temperature};
 use crate::tehl::reference::{hamrock_dowson, nijenbanning};
 use serde::Serialize;
@@ -47,6 +47,14 @@ pub struct GridUsed {
     pub x_over_a_x: [f64; 2],
     /// y range in semi-axes a_x (the grid's common scale).
     pub y_over_a_x: [f64; 2],
+    /// Nodes per outlet film length √(2 R_x h_c) in x ([`PointSolution::film_nodes`]).
+    pub film_nodes: f64,
+    /// The grid (nodes per direction) that would carry the film: `nx` when `film_nodes` is at
+    /// least [`MIN_FILM_NODES`], else the finer one to ask for.
+    pub nodes_for_film: usize,
+    /// The bound on h_c's discretisation error at `film_nodes`, % (h_c too thin by at most
+    /// this: [`film_error_bound`]).
+    pub h_c_error_bound_percent: f64,
 }
 
 /// One point-contact solve in the units of its key names. The first twelve keys
@@ -166,6 +174,9 @@ impl PointReport {
                 levels: f.levels,
                 x_over_a_x: [dom[0], dom[1]],
                 y_over_a_x: [-dom[2], dom[2]],
+                film_nodes: f.film_nodes,
+                nodes_for_film: nodes_for_film(f.nodes[0], f.film_nodes),
+                h_c_error_bound_percent: 100.0 * film_error_bound(f.film_nodes),
             },
             thermal: f.thermal,
             rheology: rheology_name(f.rheology),
@@ -294,10 +305,17 @@ impl fmt::Display for PointReport {
         let g = &self.grid;
         writeln!(
             f,
-            "  solver        converged in {} cycles ({:.0} work units), {} temperature updates, {:.0} ms; residual {:.2e}, load {:.2e}, temperature {:.2e} K; grid {} x {} x {} ({} levels) over x/a_x in [{:.2}, {:.2}], y/a_x in [{:.2}, {:.2}]",
+            "  solver        converged in {} cycles ({:.0} work units), {} temperature updates, {:.0} ms; residual {:.2e}, load {:.2e}, temperature {:.2e} K; grid {} x {} x {} ({} levels) over x/a_x in [{:.2}, {:.2}], y/a_x in [{:.2}, {:.2}], {:.1} nodes per outlet film length (h_c error at most {:.1} %)",
             self.summary.iterations, self.work_units, self.thermal_updates, self.summary.wall_ms, self.residual, self.residual_load,
-            self.residual_t_k, g.nx, g.ny, g.nz, g.levels, g.x_over_a_x[0], g.x_over_a_x[1], g.y_over_a_x[0], g.y_over_a_x[1]
+            self.residual_t_k, g.nx, g.ny, g.nz, g.levels, g.x_over_a_x[0], g.x_over_a_x[1], g.y_over_a_x[0], g.y_over_a_x[1], g.film_nodes, g.h_c_error_bound_percent
         )?;
+        if g.nodes_for_film > g.nx {
+            writeln!(
+                f,
+                "  WARNING       {:.1} nodes per outlet film length sqrt(2 R_x h_c), fewer than {MIN_FILM_NODES}: the grid does not carry the exit constriction; h_c may be up to {:.0} % too thin and h_min more; solve on {} nodes (--set tehl.point.nodes={})",
+                g.film_nodes, g.h_c_error_bound_percent, g.nodes_for_film, g.nodes_for_film
+            )?;
+        }
         writeln!(
             f,
             "  guards        {} refused cycles, {} coarse levels dropped from the start, relaxation factor {:.3}{}; continuation: {} load steps from {:.4} of the load",

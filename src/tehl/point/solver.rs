@@ -40,7 +40,9 @@
 
 use super::error::PointError;
 use super::extrema;
-use super::multigrid::{central_value, CycleRecord, Multigrid, Physics, MAX_CYCLES_EXTENSION};
+use super::multigrid::{
+    central_value, CycleRecord, Multigrid, Physics, SolveForm, MAX_CYCLES_EXTENSION,
+};
 use crate::config::{Rheology, TehlConfig};
 use crate::tehl::film::closed_form::{hertz_point, nijenbanning_h_c};
 use crate::tehl::film::coupling::{self, Coupling, CouplingParams};
@@ -56,6 +58,26 @@ use serde::Serialize;
 /// validation's circle and ellipse, less after the next (docs/tehl-point.md); a larger one is an
 /// iterate far from the solution, where a Hertz-shaped step is no estimate of the error.
 const LOAD_STEP_CAP: f64 = 1.0e-3;
+
+/// Nodes per outlet film length √(2 R_x h_c) below which the grid does not carry the exit
+/// constriction: the report says so and names the grid that would. At this many the
+/// central film is within 12 % of the grid limit at the heaviest loads, within 5 % at M ≤
+/// 100 (docs/tehl-point.md, "Films the grid cannot carry": [`FILM_ERROR_COEFFICIENT`]).
+pub const MIN_FILM_NODES: f64 = 10.0;
+
+/// h_c's discretisation error is at most this over the square of the nodes per film
+/// length: measured over the Moes chart (M 5–2000, L 2–20, circle, 65–513 nodes against the
+/// Richardson extrapolation of the two finest grids), the largest coefficient was 10.1 (M
+/// 2000, L 10), 7.7 at M 500, 4.9 at M 100 and 0.5–2.8 at M 5; 12 leaves a fifth over the
+/// largest.
+pub const FILM_ERROR_COEFFICIENT: f64 = 12.0;
+
+/// The bound on h_c's relative discretisation error (a fraction, h_c too thin) of a film
+/// with `film_nodes` nodes per film length: [`FILM_ERROR_COEFFICIENT`]/n², at most ½ (below
+/// about 4.5 nodes the square law overstates it: measured 35–46 % at 2.3–4.6 nodes).
+pub fn film_error_bound(film_nodes: f64) -> f64 {
+    (FILM_ERROR_COEFFICIENT / film_nodes.max(1e-9).powi(2)).min(0.5)
+}
 
 /// The coarsest grid's start is refused when its central film is not above this fraction
 /// of the reference film (`PointSolver::start`).
@@ -159,6 +181,10 @@ pub struct PointSolution {
     pub relaxation: f64,
     /// Domain [X_in, X_out, Y_e] in semi-axes a_x (Y ∈ [−Y_e, Y_e]).
     pub domain_semi_axes: [f64; 3],
+    /// Nodes per outlet film length: √(2 R_x h_c) over the finest grid's spacing in x (at
+    /// the converged h_c). Below [`MIN_FILM_NODES`] the grid does not carry the exit
+    /// constriction and h_c is the grid's (docs/tehl-point.md, "Films the grid cannot carry").
+    pub film_nodes: f64,
     /// Nodes in x, y and across the film.
     pub nodes: [usize; 3],
     /// Multigrid levels.
@@ -361,8 +387,7 @@ impl PointSolver {
         self.continuation_steps = 0;
         self.load_fraction_start = 1.0;
         self.dropped_levels = 0;
-        self.mg.retry = false;
-        self.mg.retry_switch = false;
+        self.mg.form = SolveForm::Direct;
         self.set_stage(1.0);
         match self.solve_isothermal(c, lub) {
             Ok(()) => {}
@@ -386,7 +411,7 @@ impl PointSolver {
         lub: &Lubricant,
         direct: PointError,
     ) -> Result<(), PointError> {
-        self.mg.retry = true;
+        self.mg.form = SolveForm::Retry;
         self.set_stage(1.0);
         match self.solve_isothermal(c, lub) {
             Ok(()) => return Ok(()),
@@ -408,7 +433,7 @@ impl PointSolver {
     /// 1–2; the second is kept for what still fails the first). Whether it converged; its
     /// settings stay for the continuation in load.
     fn retry_switch(&mut self, c: &PointContact, lub: &Lubricant) -> Result<bool, PointError> {
-        self.mg.retry_switch = true;
+        self.mg.form = SolveForm::RetrySwitch;
         self.set_stage(1.0);
         match self.solve_isothermal(c, lub) {
             Ok(()) => Ok(true),
@@ -917,9 +942,14 @@ impl PointSolver {
             load_fraction_start: self.load_fraction_start,
             refused_cycles: self.mg.refused,
             dropped_levels: self.dropped_levels,
-            retried: self.mg.retry,
+            retried: self.mg.form.is_retry(),
             relaxation: self.mg.relax_scale,
             domain_semi_axes: [ph.x0, ph.x0 + ph.lx, -ph.y0],
+            film_nodes: film_nodes(
+                ph.hs * central_value(lv, &ph, &lv.h),
+                self.contact.rx_m,
+                ph.a * lv.hx,
+            ),
             nodes: [nx, ny, nz],
             levels: self.mg.active_levels(),
             heat,
@@ -1126,10 +1156,50 @@ fn check_input(c: &PointContact) -> Result<(), PointError> {
     Ok(())
 }
 
+/// Nodes per outlet film length: √(2 R_x h_c) (m) over the grid spacing `dx_m` (m).
+fn film_nodes(h_c_m: f64, rx_m: f64, dx_m: f64) -> f64 {
+    (2.0 * rx_m * h_c_m.max(0.0)).sqrt() / dx_m
+}
+
+/// The grid (nodes per direction, 2^k + 1) on which a film of `film_nodes` nodes per film
+/// length on `nodes` would have at least [`MIN_FILM_NODES`] (the film held; a finer grid's
+/// film is thicker, so this is the most it asks); `nodes` when it already has.
+pub fn nodes_for_film(nodes: usize, film_nodes: f64) -> usize {
+    let mut n = nodes.max(2);
+    let need = (nodes.max(2) - 1) as f64 * MIN_FILM_NODES / film_nodes.max(1e-9);
+    while ((n - 1) as f64) < need && n < (1 << 20) {
+        n = 2 * (n - 1) + 1;
+    }
+    n
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::config::{LubricantConfig, SolidsConfig};
+
+    /// The grid [`nodes_for_film`] asks for carries the film and is the coarsest of the
+    /// 2^k + 1 grids that does; a film already carried keeps its grid.
+    #[test]
+    fn nodes_for_film_is_the_coarsest_grid_that_carries_the_film() {
+        for nodes in [17usize, 65, 129, 257] {
+            for tenth in 1..200 {
+                let film = 0.1 * tenth as f64;
+                let n = nodes_for_film(nodes, film);
+                assert!((n - 1).is_power_of_two(), "{nodes}, {film}: {n}");
+                let scaled = |m: usize| film * (m - 1) as f64 / (nodes - 1) as f64;
+                assert!(scaled(n) >= MIN_FILM_NODES, "{nodes}, {film}: {n}");
+                if n > nodes {
+                    assert!(
+                        scaled((n - 1) / 2 + 1) < MIN_FILM_NODES,
+                        "{nodes}, {film}: {n}"
+                    );
+                } else {
+                    assert!(film >= MIN_FILM_NODES);
+                }
+            }
+        }
+    }
 
     /// The deformation of the dry Hertz pressure closes the rigid gap inside the ellipse:
     /// H_e(X, Y) + X²/2 + λY²/2 is constant there (checks the kernel, c_d and the elliptical
