@@ -114,7 +114,8 @@ pub enum Outcome {
         /// Nodes per outlet film length (`PointSolution::film_nodes`).
         film_nodes: f64,
     },
-    /// Refused up front (out of range).
+    /// Refused: out of range up front, or a converged film the grid does not carry
+    /// (`PointError::FilmNotResolved`, with the grid that would).
     Refused(String),
     /// Failed: the error.
     Failed(String),
@@ -202,7 +203,9 @@ fn solve_cell(
             retried: s.retried,
             film_nodes: s.film_nodes,
         },
-        Err(e @ PointError::OutOfRange { .. }) => Outcome::Refused(e.to_string()),
+        Err(e @ (PointError::OutOfRange { .. } | PointError::FilmNotResolved { .. })) => {
+            Outcome::Refused(e.to_string())
+        }
         Err(e) => Outcome::Failed(e.to_string()),
     };
     Cell {
@@ -384,7 +387,7 @@ pub fn report(chart: &Chart, cells: &[Cell]) -> String {
     let total = cells.len();
     let _ = writeln!(
         out,
-        "Converged {converged} of {total} ({:.1} %; {refused} refused up front, {} failed). \
+        "Converged {converged} of {total} ({:.1} %; {refused} refused: out of range, or a film the grid does not carry; {} failed). \
          Over the converged cells h_c vs Nijenbanning {}; inside M {}–{} × L {}–{} ({} cells) \
          h_c vs Hamrock–Dowson {}, h_min vs Hamrock–Dowson {}.",
         100.0 * converged as f64 / total.max(1) as f64,

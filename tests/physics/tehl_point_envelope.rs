@@ -97,3 +97,66 @@ fn the_film_resolution_bound_holds_against_the_grid_limit() {
         }
     }
 }
+
+/// Light loads (M 1–5, where the film is thicker than the Hertz deformation) converge over
+/// the whole range of L and radius ratio on 65 nodes, in few cycles: before the load
+/// relaxation was scaled by max(1, H_ref) (`Multigrid::relax_load`) the ellipses at M 1–2
+/// failed on every L (the load defect held at −0.46), on 129 nodes as on 65. Measured on the
+/// full chart's M 1, 2, 5 at R_y/R_x 1, 4, 8 on 65 nodes: 3–13 cycles.
+mod light_loads {
+    use gearsweep::config::{SolidsConfig, TehlConfig};
+    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
+    use gearsweep::tehl::{Lubricant, PointSolver, Temperature};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+        #[test]
+        fn light_loads_converge_over_l_and_the_radius_ratio(
+            log_m in 0.0f64..5f64.ln(),
+            l in 1.0f64..25.0,
+            ratio in 1.0f64..8.0,
+        ) {
+            let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+            let m = log_m.exp();
+            let c = point_contact_for(m, l, 0.02, ratio);
+            let mut cfg = TehlConfig::default();
+            cfg.point.nodes = 65;
+            let f = PointSolver::new(&cfg)
+                .solve(&c, &lub, Temperature::Isothermal)
+                .map_err(|e| TestCaseError::fail(format!("M {m} L {l} R_y/R_x {ratio}: {e}")))?;
+            prop_assert!(f.residual < 2e-5 && f.residual_load.abs() < 1e-6, "{:?}", f);
+            prop_assert!(f.h_min_m > 0.0 && f.h_min_m <= f.h_c_m);
+            prop_assert!(f.cycles <= 40, "M {} L {} R_y/R_x {}: {} cycles", m, l, ratio, f.cycles);
+        }
+    }
+}
+
+/// A converged film the grid cannot carry is refused with the grid that would: the circle at
+/// M 2000, L 4 on 65 nodes converged to a film below zero (h_c −16 nm, h_min −21 nm) before
+/// the check; its formula's film has 2.3 nodes per film length there, 513 nodes give it 18.
+#[test]
+fn a_film_below_zero_is_refused_with_the_grid_that_carries_it() {
+    use gearsweep::config::{SolidsConfig, TehlConfig};
+    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
+    use gearsweep::tehl::{Lubricant, PointError, PointSolver, Temperature};
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    let c = point_contact_for(2000.0, 4.0, 0.02, 1.0);
+    let mut cfg = TehlConfig::default();
+    cfg.point.nodes = 65;
+    match PointSolver::new(&cfg).solve(&c, &lub, Temperature::Isothermal) {
+        Err(PointError::FilmNotResolved {
+            nodes,
+            h_min_m,
+            film_nodes,
+            nodes_needed,
+            ..
+        }) => {
+            assert_eq!(nodes, 65);
+            assert!(h_min_m <= 0.0);
+            assert!((1.0..5.0).contains(&film_nodes), "{film_nodes}");
+            assert_eq!(nodes_needed, 513);
+        }
+        other => panic!("expected FilmNotResolved, got {other:?}"),
+    }
+}

@@ -144,4 +144,27 @@ pub enum PointError {
         /// Load, N.
         load_n: f64,
     },
+    /// The cycles converged to a film that is not positive somewhere: the grid does not
+    /// carry the exit constriction (the solids would interpenetrate). Told with the nodes per
+    /// film length of the formula's film and the grid that would carry it.
+    #[error(
+        "point TEHL film not resolved on the {nodes}-node grid at F = {load_n:.6e} N: the \
+         converged film reaches {h_min_m:.3e} m (h_c {h_c_m:.3e} m), the grid has \
+         {film_nodes:.1} nodes per film length of the formula's film; solve on {nodes_needed} \
+         nodes (tehl.point.nodes)"
+    )]
+    FilmNotResolved {
+        /// Nodes per direction of the grid.
+        nodes: usize,
+        /// The smallest film of the converged solution, m (≤ 0).
+        h_min_m: f64,
+        /// Its central film, m.
+        h_c_m: f64,
+        /// Nodes per film length √(2 R_x h_c) of Nijenbanning's h_c.
+        film_nodes: f64,
+        /// The grid that would carry that film.
+        nodes_needed: usize,
+        /// Load, N.
+        load_n: f64,
+    },
 }

@@ -809,14 +809,20 @@ impl Multigrid {
     }
 
     /// H00 relaxed on the load balance of level `l` (the defect relative to the contact's
-    /// load, the step capped at a tenth of the reference film).
+    /// load, the step capped at a tenth of the reference film), the factor times max(1,
+    /// H_ref): where the film is thicker than the Hertz deformation (H_ref > 1, the light
+    /// loads of M ≲ 5) the load answers a change of H00 as a rigid film's, ∂W/∂H00 ≈ −2W/H,
+    /// not as the deformation's, ∂W/∂H00 of order W, and an unscaled step barely moves it
+    /// (measured, M 1, L 10, R_y/R_x 8 on 65 nodes: the load defect held at −0.46 for 150
+    /// cycles while H00 crept 0.06 % of H_ref per cycle; with the scaling, 3 cycles;
+    /// docs/tehl-point.md "Light loads").
     pub fn relax_load(&mut self, l: usize, ph: &Physics) {
         let c = self.cfg.load_relaxation;
         let lv = &mut self.levels[l];
         let err = (lv.load() - lv.g) / ph.load;
         if err.is_finite() {
             let cap = 0.1 * ph.h_ref;
-            lv.h00 += (c * err).clamp(-cap, cap);
+            lv.h00 += (c * ph.h_ref.max(1.0) * err).clamp(-cap, cap);
         }
     }
 

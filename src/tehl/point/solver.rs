@@ -394,7 +394,31 @@ impl PointSolver {
             Err(e) if continuable(&e) => self.retry(c, lub, e)?,
             Err(e) => return Err(e),
         }
-        self.thermal_phase(lub, temperature)
+        self.check_film()?;
+        let solution = self.thermal_phase(lub, temperature)?;
+        self.check_film()?;
+        Ok(solution)
+    }
+
+    /// The converged film on the finest grid is positive everywhere, or the grid does not
+    /// carry it ([`PointError::FilmNotResolved`]: measured, the circle at M 1000–2000, L 1–12
+    /// on 65 nodes converged to films below zero, docs/tehl-point.md "Films the grid cannot
+    /// carry").
+    fn check_film(&self) -> Result<(), PointError> {
+        let (ph, lv) = (&self.ph, self.mg.finest());
+        let h_min = lv.h.iter().fold(f64::INFINITY, |m, &h| m.min(h));
+        if h_min > 0.0 {
+            return Ok(());
+        }
+        let film_nodes = (2.0 * ph.h_ref).sqrt() / lv.hx;
+        Err(PointError::FilmNotResolved {
+            nodes: lv.nx,
+            h_min_m: ph.hs * h_min,
+            h_c_m: ph.hs * central_value(lv, ph, &lv.h),
+            film_nodes,
+            nodes_needed: nodes_for_film(lv.nx, film_nodes),
+            load_n: self.contact.load_n,
+        })
     }
 
     /// After the direct solve of `c` failed numerically with `direct`: the direct solve again
