@@ -437,7 +437,7 @@ pub struct PointConfig {
     /// V-cycles after each temperature update, at most, before the next update unless the
     /// residual is already below `tolerance` (default 4).
     pub thermal_cycles: usize,
-    /// Temperature updates at most (default 100; the chart's M 500, L 20 cell takes 61).
+    /// Temperature updates at most (default 100; the thermal chart's M 500, L 20 cell takes 47).
     pub max_thermal_updates: usize,
     /// Temperature change below which the point solver's temperature iteration has
     /// converged, K (default 0.01; the line solver keeps `tehl.tolerance_t_k`, 1e-3). The
@@ -452,6 +452,15 @@ pub struct PointConfig {
     /// (docs/tehl-point.md, "Robustness"); the line solver, whose Newton converges the
     /// pressures after every update, keeps `tehl.anderson_depth`.
     pub anderson_depth: usize,
+    /// The forcing of the pressures after a temperature update, K (default 0.5; 0: off, the
+    /// pressures to `tolerance` alone): after an update whose largest change was ΔT < this,
+    /// the V-cycles (still at most `thermal_cycles`) go on until the residual is below
+    /// `tolerance` × ΔT / this, a tolerance tied to the temperature change as an inexact
+    /// Newton's forcing term. Pressures held at `tolerance` alone move the temperatures by
+    /// more than `tolerance_t_k` with each cycle where the cycles are slow, and the
+    /// temperature iteration creeps there (measured: the thermal chart's M 500, L 20 cell,
+    /// docs/tehl-point.md "Thermal (not in CI)"). Between 0 and 100 K.
+    pub thermal_forcing_k: f64,
 }
 
 impl Default for PointConfig {
@@ -485,6 +494,7 @@ impl Default for PointConfig {
             max_thermal_updates: 100,
             tolerance_t_k: 0.01,
             anderson_depth: 0,
+            thermal_forcing_k: 0.5,
         }
     }
 }
@@ -587,6 +597,13 @@ impl PointConfig {
         for (key, v, lo, hi) in counts {
             check_range(key, v as f64, lo as f64, hi as f64, "")?;
         }
+        check_range(
+            "tehl.point.thermal_forcing_k",
+            self.thermal_forcing_k,
+            0.0,
+            100.0,
+            " K",
+        )?;
         check_range(
             "tehl.point.relax_gauss_seidel",
             self.relax_gauss_seidel,

@@ -316,6 +316,38 @@ fn thermal_contact_at_speed_and_a_cold_slow_contact_converge() {
     );
 }
 
+/// The thermal chart's M 500, L 20 cell (F 3105 N, u_e 8.0 m/s, 2.63 GPa, pure rolling; Eyring
+/// on the Barus viscosity, 65 nodes): with the pressures held to `tehl.point.tolerance` alone
+/// after each temperature update, one V-cycle per update at the relaxation factor the
+/// isothermal solve left (0.25, 0.97 per cycle) moved the temperatures by 0.02–0.14 K and the
+/// iteration ran out of its 100 updates; with the forcing (`tehl.point.thermal_forcing_k`,
+/// the pressures to a tolerance in proportion to the temperature change) it converges, the
+/// pressures well inside their tolerance and the heat budget closed (docs/tehl-point.md,
+/// "Thermal (not in CI)").
+#[test]
+fn the_pressures_forced_with_the_temperature_change_end_the_creep() {
+    let mut cfg = barus_lubricant(true);
+    cfg.rheology = gearsweep::config::Rheology::Eyring;
+    let lub = Lubricant::new(&cfg, &SolidsConfig::default());
+    let c = point_contact_for(500.0, 20.0, 0.02, 1.0);
+    let mut s = solver(65);
+    let f = s
+        .solve(&c, &lub, Temperature::Thermal)
+        .unwrap_or_else(|e| panic!("{c:?}: {e}"));
+    println!(
+        "M 500 L 20 thermal: {} updates, {} cycles, residual {:.2e}, h_c {:.5} um",
+        f.thermal_updates,
+        f.cycles,
+        f.residual,
+        f.h_c_m * 1e6
+    );
+    assert!(f.thermal_updates < 80, "{f:?}");
+    assert!(
+        f.residual < 2e-6 && f.heat.imbalance().abs() < 0.01,
+        "{f:?}"
+    );
+}
+
 /// Draw 21 of seed 1 (F 2883 N, R_x 21.8 mm, R_y/R_x 1.21, u_e 11.4 m/s, SRR 0.91, 2.28 GPa)
 /// with its inputs as `gearsweep tehl point` takes them printed to 7 digits: on 11 layers the
 /// first sweep from the isothermal field leaves stations of the energy equation 134–192 K

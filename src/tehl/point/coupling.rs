@@ -2,6 +2,23 @@
 //! as a [`CoupledFilm`] of `film/coupling.rs` — G(T) one energy sweep on every row y ≥ 0, the
 //! pressures re-converged by V-cycles after each update, the best field's pressures kept for a
 //! restart.
+//!
+//! The pressures after an update whose largest change ΔT is below `tehl.point.thermal_forcing_k`
+//! (default 0.5 K) are converged to `tolerance` × ΔT / `thermal_forcing_k` rather than to
+//! `tolerance` (still at most `thermal_cycles` cycles): a tolerance tied to the temperature
+//! change, as the forcing term of an inexact Newton method. Pressures held to `tolerance` alone
+//! are no fixed point for the temperatures where the cycles are slow: each cycle moves the
+//! pressures by a part of their error, and that move moves the temperatures. Measured on the
+//! thermal chart's M 500, L 20 cell (65 nodes, docs/tehl-point.md "Thermal (not in CI)"): from
+//! update 19 on the residual was below `tolerance` (2e-5) and each update ran its one cycle at
+//! the relaxation factor 0.25 the isothermal solve left, the residual falling 0.97 per cycle
+//! (1.9e-5 to 5e-6 over 45 updates), and the temperature change followed the pressures' drift
+//! at 0.02–0.14 K instead of falling; the stall restarts put back an older field with less
+//! converged pressures (residual 5.1e-6 back to 1.0e-5), and the 100 updates ran out. With the
+//! pressures held to 2e-6 and 20 cycles the temperature change halves per update (0.65, 0.36,
+//! 0.18, 0.083, 0.038, 0.020, 0.0085 K: the map itself contracts) and converges in 14 updates;
+//! with the forcing at 0.5 K (0.2 K, 0.1 K) in 47 updates and 257 cycles (61 and 246; fails),
+//! the pressures ending at 4e-7. The other 15 cells of that chart take 0–6 more cycles.
 
 use super::error::PointError;
 use super::solver::{PointSolution, PointSolver};
@@ -11,7 +28,8 @@ use crate::tehl::film::{HeatBudget, Lubricant, ThermalProgress};
 /// The point solver's side of the outer temperature iteration (`film/coupling.rs`): G(T) one
 /// energy sweep on every row y ≥ 0 (the field the iteration works on; mirrored onto y < 0
 /// before the pressures use it), the pressures re-converged by at most
-/// `tehl.point.thermal_cycles` V-cycles after each update.
+/// `tehl.point.thermal_cycles` V-cycles after each update, to a tolerance forced by the
+/// temperature change (module doc).
 impl CoupledFilm for PointSolver {
     type Solution = PointSolution;
     type Error = PointError;
@@ -63,7 +81,15 @@ impl CoupledFilm for PointSolver {
         // at least one cycle: pressures left within their tolerance would otherwise stay
         // frozen while the temperatures settle for them, and the cycle that finally follows
         // moves the field by more than `tolerance_t_k` again (docs/tehl-point.md, "Robustness")
-        let rec = match self.converge(lub, (1, cycles), change) {
+        // the forcing: below `thermal_forcing_k` the pressures to a tolerance in proportion
+        // to the change (module doc)
+        let forcing = pc.thermal_forcing_k;
+        let target = if forcing > 0.0 && change < forcing {
+            pc.tolerance * change / forcing
+        } else {
+            pc.tolerance
+        };
+        let rec = match self.converge_to(lub, (1, cycles), change, target) {
             Ok(r) => r,
             Err(PointError::NotConverged { .. } | PointError::CyclesRefused { .. }) => {
                 let top = self.mg.levels.len() - 1;

@@ -574,9 +574,23 @@ impl PointSolver {
     pub(super) fn converge(
         &mut self,
         lub: &Lubricant,
-        (min, max): (usize, usize),
+        range: (usize, usize),
         dt: f64,
     ) -> Result<CycleRecord, PointError> {
+        self.converge_to(lub, range, dt, self.cfg.point.tolerance)
+    }
+
+    /// [`Self::converge`] to the mean residual `tolerance` (with the load residual to
+    /// `tolerance_load`): the pressures after a temperature update, to the forced tolerance
+    /// of `coupling.rs`.
+    pub(super) fn converge_to(
+        &mut self,
+        lub: &Lubricant,
+        (min, max): (usize, usize),
+        dt: f64,
+        tolerance: f64,
+    ) -> Result<CycleRecord, PointError> {
+        let done_at = |s: &Self, rec: &CycleRecord| rec.residual < tolerance && s.is_converged(rec);
         let top = self.mg.levels.len() - 1;
         let mut rec = self.mg.measure(top, lub, &self.ph);
         self.mg.clear_best();
@@ -589,7 +603,7 @@ impl PointSolver {
             max
         };
         for done in 0..limit {
-            if done >= min && self.is_converged(&rec) {
+            if done >= min && done_at(self, &rec) {
                 break;
             }
             let before = std::mem::replace(&mut window[done % PROGRESS_WINDOW], rec.residual);
@@ -603,7 +617,7 @@ impl PointSolver {
             };
             self.cycles += 1;
         }
-        if self.is_converged(&rec) {
+        if done_at(self, &rec) {
             Ok(rec)
         } else {
             Err(self.not_converged(&rec, dt))
