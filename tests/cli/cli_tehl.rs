@@ -119,49 +119,38 @@ fn bad_lubricant_value_names_the_key() {
 /// and the JSON; the default grid of a lighter contact carries it and says nothing.
 #[test]
 fn point_report_names_the_grid_a_thin_film_needs() {
-    let heavy = [
-        "tehl",
-        "point",
-        "--load-n",
-        "1000",
-        "--rx-mm",
-        "20",
-        "--ry-mm",
-        "20",
-        "--ue",
-        "2",
-        "--isothermal",
-        "--set",
-        "tehl.point.nodes=65",
-    ];
-    let out = succeeds(gearsweep().args(heavy));
+    // a circle of R 20 mm at u_e 2 m/s, isothermal, loaded with `load_n` N
+    let circle = |load_n: &'static str| {
+        [
+            "tehl",
+            "point",
+            "--load-n",
+            load_n,
+            "--rx-mm",
+            "20",
+            "--ry-mm",
+            "20",
+            "--ue",
+            "2",
+            "--isothermal",
+        ]
+    };
+    let heavy = circle("1000");
+    let coarse = ["--set", "tehl.point.nodes=65"];
+    let out = succeeds(gearsweep().args(heavy).args(coarse));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("WARNING") && text.contains("--set tehl.point.nodes=257"),
         "{text}"
     );
-    let out = succeeds(gearsweep().args(heavy).arg("--json"));
+    let out = succeeds(gearsweep().args(heavy).args(coarse).arg("--json"));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let film = v["grid"]["film_nodes"].as_f64().unwrap();
     assert!((2.0..5.0).contains(&film), "{film}");
     assert_eq!(v["grid"]["nodes_for_film"], 257);
     let bound = v["grid"]["h_c_error_bound_percent"].as_f64().unwrap();
     assert!(bound > 40.0 && bound <= 50.0, "{bound}");
-    let light = [
-        "tehl",
-        "point",
-        "--load-n",
-        "30",
-        "--rx-mm",
-        "20",
-        "--ry-mm",
-        "20",
-        "--ue",
-        "2",
-        "--isothermal",
-        "--json",
-    ];
-    let out = succeeds(gearsweep().args(light));
+    let out = succeeds(gearsweep().args(circle("30")).arg("--json"));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["grid"]["film_nodes"].as_f64().unwrap() >= 10.0, "{v}");
     assert_eq!(v["grid"]["nodes_for_film"], 129);
