@@ -52,6 +52,7 @@ mod boundaries;
 mod env;
 mod point_draws;
 pub mod point_envelope;
+mod point_fmg;
 mod scale;
 
 /// A benchmark section: name, one line on what it measures, and the function.
@@ -131,6 +132,11 @@ pub const SECTIONS: &[Section] = &[
         name: "point-grids",
         about: "point-contact TEHL on 129, 257, 513 nodes at the defaults (the validation's circle and ellipse, isothermal), with and without the load step",
         run: point_grids,
+    },
+    Section {
+        name: "point-fmg",
+        about: "point-contact TEHL: the full-multigrid start and each cycle after it on the validation's ellipse k4.5-M100-L10 (129 nodes, isothermal): residual, load defect, h_c/H_ref, work units",
+        run: point_fmg::run,
     },
     Section {
         name: "point-envelope",
