@@ -410,7 +410,7 @@ impl PointSolver {
         if h_min > 0.0 {
             return Ok(());
         }
-        let film_nodes = (2.0 * ph.h_ref).sqrt() / lv.hx;
+        let film_nodes = film_nodes(ph.hs * ph.h_ref, self.contact.rx_m, ph.a * lv.hx);
         Err(PointError::FilmNotResolved {
             nodes: lv.nx,
             h_min_m: ph.hs * h_min,
@@ -422,8 +422,8 @@ impl PointSolver {
     }
 
     /// After the direct solve of `c` failed numerically with `direct`: the direct solve again
-    /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel` and cavitated nodes kept at
-    /// zero by the distributive relaxation (`Level::jacobi_distributive`), then with the
+    /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel` and cavitated nodes
+    /// kept at zero by the distributive relaxation (`Level::jacobi_distributive`), then with the
     /// switch at `tehl.point.retry_switch_ratio` ([`Self::retry_switch`]; kept for the rest
     /// of the solve), then the continuation in load. Measured (docs/tehl-point.md
     /// "Robustness"): the stalls and slow divergences the guards catch are cycles whose line
@@ -941,6 +941,7 @@ impl PointSolver {
         let p_vertex = extrema::refine(&lv.p, nx, ny, p_at);
         let p_center = central_value(lv, &ph, &lv.p);
         let f = self.contact.load_n;
+        let h_c_m = ph.hs * central_value(lv, &ph, &lv.h);
         let generated = heat.generated_w_per_m;
         PointSolution {
             contact: self.contact,
@@ -952,7 +953,7 @@ impl PointSolver {
             a_x_m: ph.a,
             a_y_m: self.a_y,
             ellipticity: self.hertz_k,
-            h_c_m: ph.hs * central_value(lv, &ph, &lv.h),
+            h_c_m,
             h_min_m: ph.hs * hmin,
             h_min_at_m: [ax * ph.a, ay * ph.a],
             h_min_centre_line_m: ph.hs * centre_min,
@@ -983,11 +984,7 @@ impl PointSolver {
             retried: self.mg.form.is_retry(),
             relaxation: self.mg.relax_scale,
             domain_semi_axes: [ph.x0, ph.x0 + ph.lx, -ph.y0],
-            film_nodes: film_nodes(
-                ph.hs * central_value(lv, &ph, &lv.h),
-                self.contact.rx_m,
-                ph.a * lv.hx,
-            ),
+            film_nodes: film_nodes(h_c_m, self.contact.rx_m, ph.a * lv.hx),
             nodes: [nx, ny, nz],
             levels: self.mg.active_levels(),
             heat,
