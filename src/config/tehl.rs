@@ -461,6 +461,15 @@ pub struct PointConfig {
     /// temperature iteration creeps there (measured: the thermal chart's M 500, L 20 cell,
     /// docs/tehl-point.md "Thermal (not in CI)"). Between 0 and 100 K.
     pub thermal_forcing_k: f64,
+    /// The inlet's far field on the domain's edge and beyond (default true; false: P = 0 on
+    /// the edge and all of F on the domain). Far from the contact the inlet pressure is the
+    /// rigid gap's exact p = −12η0u_e x/((3 + 2R_x/R_y)h²), decaying as r^−3, whose load beyond
+    /// a distance R falls as 1/R only: the boundary nodes take that pressure (zero where
+    /// x ≥ 0) and the domain's pressures carry F less its load outside the domain
+    /// (`tehl/point/far_field.rs`, docs/tehl-point.md "Light loads: the far field"). At light
+    /// loads (Moes M ≲ 5) P = 0 on the default domain's edge thins the film by 40–60 %; in the
+    /// elastic regime the load outside is below 1e-3 of F.
+    pub far_field: bool,
 }
 
 impl Default for PointConfig {
@@ -495,6 +504,7 @@ impl Default for PointConfig {
             tolerance_t_k: 0.01,
             anderson_depth: 0,
             thermal_forcing_k: 0.5,
+            far_field: true,
         }
     }
 }

@@ -160,3 +160,49 @@ fn a_film_below_zero_is_refused_with_the_grid_that_carries_it() {
         other => panic!("expected FilmNotResolved, got {other:?}"),
     }
 }
+
+/// The light-load corner's film is the contact's, not the domain's: with the inlet's far field
+/// on the boundary and its load outside (`tehl.point.far_field`) h_c at M 1 and 2, L 10 on 129
+/// nodes is 0.75–0.79 of Nijenbanning's for R_y/R_x 1, 4 and 8 (measured; 0.41–0.48 with
+/// P = 0 on the edge), inside the 0.65–0.95 band the coarse chart's test holds M 20–100 to; and
+/// the circle at M 1 moves by 5.5 % when the domain grows from 6 to 12 film lengths upstream
+/// and from 2 to 7 to the side (55 % with P = 0 on the edge), held to 8 %.
+#[test]
+fn light_loads_carry_the_film_of_an_unbounded_inlet() {
+    use gearsweep::config::{SolidsConfig, TehlConfig};
+    use gearsweep::tehl::film::closed_form::nijenbanning_h_c;
+    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
+    use gearsweep::tehl::{Lubricant, PointSolver, Temperature};
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    let mut cfg = TehlConfig::default();
+    cfg.point.nodes = 129;
+    let mut s = PointSolver::new(&cfg);
+    for ratio in [1.0, 4.0, 8.0] {
+        for m in [1.0, 2.0] {
+            let c = point_contact_for(m, 10.0, 0.02, ratio);
+            let f = s.solve(&c, &lub, Temperature::Isothermal).unwrap();
+            let gr = c.groups(&lub);
+            let nij = nijenbanning_h_c(m, 10.0, 1.0 / ratio) * c.rx_m * (2.0 * gr.u).sqrt();
+            let q = f.h_c_m / nij;
+            assert!(
+                (0.65..0.95).contains(&q),
+                "M {m}, R_y/R_x {ratio}: h_c {:.4e} is {q:.3} of Nijenbanning's",
+                f.h_c_m
+            );
+            assert!(f.outside_load_fraction > 0.1 && f.outside_load_fraction < 0.5);
+            let load = f.load_integral_n / c.load_n - 1.0;
+            assert!(load.abs() < 1e-6, "load integral {load:e}");
+        }
+    }
+    let c = point_contact_for(1.0, 10.0, 0.02, 1.0);
+    let small = s.solve(&c, &lub, Temperature::Isothermal).unwrap().h_c_m;
+    let mut wide = cfg.clone();
+    wide.point.inlet_film_lengths = 12.0;
+    wide.point.side_film_lengths = 7.0;
+    let large = PointSolver::new(&wide)
+        .solve(&c, &lub, Temperature::Isothermal)
+        .unwrap()
+        .h_c_m;
+    let moved = large / small - 1.0;
+    assert!(moved.abs() < 0.08, "the domain moves h_c by {moved:+.3}");
+}

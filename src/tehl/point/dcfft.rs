@@ -10,8 +10,9 @@
 //! DC-FFT: the kernel is laid out periodically on a 2(nx − 1) × 2(ny − 1) grid (offsets
 //! −(n − 2) … n − 2 in each direction wrap around), the pressure is zero-padded onto the same
 //! grid, and the cyclic convolution of the two equals the linear one at every node because
-//! the pressure is zero on the boundary nodes (the solver's boundary condition), so no source
-//! is farther than n − 2 nodes from a target. Rows go through real-to-complex transforms
+//! the pressure is zero on the boundary nodes (`Level::film` convolves the interior's pressures,
+//! the boundary's far field left out of the deformation), so no source is farther than n − 2
+//! nodes from a target. Rows go through real-to-complex transforms
 //! (`realfft`), columns through complex ones (`rustfft`); only the nx × ny block that holds
 //! data is transformed. The row spectra go to and come from the column-major spectrum
 //! [`ROW_BLOCK`] rows at a time, so that each column is touched in runs of that many

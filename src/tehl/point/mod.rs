@@ -7,6 +7,7 @@ mod coupling;
 mod dcfft;
 mod error;
 mod extrema;
+mod far_field;
 mod multigrid;
 mod report;
 mod solver;

@@ -11,9 +11,11 @@
 //! with the node coefficients ε (x and y, the Poiseuille coefficients of the across-film flow
 //! of `film/rheology.rs`, averaged to the faces), the Couette flux Q = H m(p, T) upwind (second
 //! order, 1.5 q_i − 0.5 q_{i−1}, as the line solver), H = H00 + X²/2 + (R_x/R_y) Y²/2 +
-//! H_e(P) with the DC-FFT deformation of `dcfft.rs`, P ≥ 0 (cavitation by projection), P = 0
-//! on the boundary, and the load balance hx hy Σ P = g. f = 0 and g = F/(p_H a_x²) on the
-//! finest grid; coarser grids carry the FAS right-hand sides.
+//! H_e(P) with the DC-FFT deformation of `dcfft.rs` (of the interior's pressures), P ≥ 0
+//! (cavitation by projection), P on the boundary the inlet's far field (`far_field.rs`; zero
+//! with `tehl.point.far_field` off), and the load balance hx hy Σ P = g. f = 0 and
+//! g = (F − F_out)/(p_H a_x²) on the finest grid (F_out the far field's load outside the
+//! domain); coarser grids carry the FAS right-hand sides.
 //!
 //! Relaxation, one sweep: the coefficients are frozen at the current (P, H). Where the
 //! Poiseuille coefficient is large compared with the wedge–deformation coefficient (ratio ≥
@@ -100,8 +102,14 @@ pub(super) struct Physics {
     pub lambda: f64,
     /// Reference film thickness H_ref (Nijenbanning's h_c), in H units.
     pub h_ref: f64,
-    /// Load target F/(p_H a²).
+    /// Load target (F − F_out)/(p_H a²): F less the load the inlet's far field carries
+    /// outside the domain (`far_field.rs`; F_out 0 with `tehl.point.far_field` off).
     pub load: f64,
+    /// F_out/F.
+    pub outside: f64,
+    /// The far field's scale on the boundary: P = far · (−X)/H_g² for X < 0, with the rigid
+    /// gap H_g = H_ref + X²/2 + λY²/2 (`far_field.rs`; 0 with `tehl.point.far_field` off).
+    pub far: f64,
     /// Shear law.
     pub law: Law,
     /// Whether the node temperatures enter the coefficients.
@@ -112,6 +120,17 @@ pub(super) struct Physics {
     /// Domain lengths in X and Y.
     pub lx: f64,
     pub ly: f64,
+}
+
+impl Physics {
+    /// The far field's P at (X, Y) on the boundary (0 where X ≥ 0: cavitated).
+    pub fn edge_pressure(&self, x: f64, y: f64) -> f64 {
+        if x >= 0.0 || self.far == 0.0 {
+            return 0.0;
+        }
+        let g = self.h_ref + 0.5 * x * x + 0.5 * self.lambda * y * y;
+        self.far * (-x) / (g * g)
+    }
 }
 
 /// One record of the convergence history: the state after a V-cycle.
@@ -165,6 +184,9 @@ pub(super) struct Level {
     pub res: Vec<f64>,
     /// P as injected from the finer grid (for the correction).
     pub p_start: Vec<f64>,
+    /// P on the boundary nodes: the inlet's far field (`far_field.rs`; zero where X ≥ 0, zero
+    /// everywhere with `tehl.point.far_field` off), zero inside.
+    edge: Vec<f64>,
     /// P and H00 before the cycle being tried (restored when it is refused).
     p_save: Vec<f64>,
     h00_save: f64,
@@ -216,6 +238,7 @@ impl Level {
             f: z(m),
             res: z(m),
             p_start: z(m),
+            edge: z(m),
             p_save: z(m),
             h00_save: 0.0,
             ex: z(m),
@@ -242,10 +265,14 @@ impl Level {
         }
     }
 
-    /// Set the spacing for the domain of `ph` and the kernels.
+    /// Set the spacing for the domain of `ph`, the boundary's pressures and the kernels.
     fn set_domain(&mut self, ph: &Physics) {
         self.hx = ph.lx / (self.nx - 1) as f64;
         self.hy = ph.ly / (self.ny - 1) as f64;
+        for c in ring(self.nx, self.ny) {
+            let (x, y) = self.xy(ph, c % self.nx, c / self.nx);
+            self.edge[c] = ph.edge_pressure(x, y);
+        }
         self.fft.set_kernel(self.hx, self.hy, ph.c_d);
         let k = |m: f64, n: f64| ph.c_d * cell_coefficient(m, n, self.hx, self.hy);
         for m in 0..5 {
@@ -268,9 +295,19 @@ impl Level {
         (ph.x0 + i as f64 * self.hx, ph.y0 + j as f64 * self.hy)
     }
 
-    /// H = H00 + X²/2 + λY²/2 + H_e(P) at every node.
+    /// H = H00 + X²/2 + λY²/2 + H_e(P) at every node, and the boundary's P put back to the
+    /// far field's. The deformation is that of the interior's pressures (the DC-FFT's
+    /// cyclic convolution is the linear one only with P = 0 on the boundary, `dcfft.rs`):
+    /// the far field's own deformation, inside the domain and out, is left out.
     pub fn film(&mut self, ph: &Physics) {
+        let (nx, ny) = (self.nx, self.ny);
+        for c in ring(nx, ny) {
+            self.p[c] = 0.0;
+        }
         self.fft.convolve(&self.p, &mut self.hd);
+        for c in ring(nx, ny) {
+            self.p[c] = self.edge[c];
+        }
         for j in 0..self.ny {
             let y = ph.y0 + j as f64 * self.hy;
             let gy = 0.5 * ph.lambda * y * y + self.h00;
@@ -285,6 +322,40 @@ impl Level {
     /// hx hy Σ P.
     pub fn load(&self) -> f64 {
         self.hx * self.hy * self.p.iter().sum::<f64>()
+    }
+
+    /// The load step with the far field on the boundary: the pressures' excess over the far
+    /// field, P − min(P, P_far(X, Y)), scaled by 1 + s so that the load balance holds, and
+    /// H00 moved by −s H_e(0, 0). Scaling P itself, as without the far field, moves the
+    /// inlet's pressures next to the boundary's fixed ones: where the film is thick its
+    /// Poiseuille coefficient turns that step into residuals 10⁴ times the solution's
+    /// (measured: R_y/R_x 8, M 20, L 25 on 129 nodes, the residual 6e-4 → 4e-3 at the
+    /// corners of the inlet after a step of −3.6e-4, the cycles 7 → 146). Returns s.
+    fn balance_load_over_far_field(&mut self, ph: &Physics, cap: f64) -> f64 {
+        let cell = self.hx * self.hy;
+        let mut excess = 0.0;
+        for j in 1..self.ny - 1 {
+            for i in 1..self.nx - 1 {
+                let (x, y) = self.xy(ph, i, j);
+                let c = j * self.nx + i;
+                excess += self.p[c] - self.p[c].min(ph.edge_pressure(x, y));
+            }
+        }
+        let s = (self.g - self.load()) / (cell * excess);
+        if !(s.is_finite() && s.abs() <= cap) {
+            return 0.0;
+        }
+        let deformation = central_value(self, ph, &self.hd);
+        for j in 1..self.ny - 1 {
+            for i in 1..self.nx - 1 {
+                let (x, y) = self.xy(ph, i, j);
+                let c = j * self.nx + i;
+                let p = self.p[c];
+                self.p[c] = p + s * (p - p.min(ph.edge_pressure(x, y)));
+            }
+        }
+        self.h00 -= s * deformation;
+        s
     }
 
     /// Upwind Couette flux through the face right of node c (column i).
@@ -833,6 +904,9 @@ impl Multigrid {
     /// taken. Returns s (0 when no step was taken).
     pub fn balance_load(&mut self, l: usize, ph: &Physics, cap: f64) -> f64 {
         let lv = &mut self.levels[l];
+        if ph.far != 0.0 {
+            return lv.balance_load_over_far_field(ph, cap);
+        }
         let s = lv.g / lv.load() - 1.0;
         if !(s.is_finite() && s.abs() <= cap) {
             return 0.0;
@@ -1112,6 +1186,14 @@ impl Multigrid {
             retry: self.form.is_retry(),
         }
     }
+}
+
+/// The indices of the boundary nodes of an nx × ny grid (the first and last rows, then the
+/// first and last columns between them).
+fn ring(nx: usize, ny: usize) -> impl Iterator<Item = usize> {
+    let rows = (0..nx).chain((ny - 1) * nx..ny * nx);
+    let columns = (1..ny - 1).flat_map(move |j| [j * nx, j * nx + nx - 1]);
+    rows.chain(columns)
 }
 
 /// The bilinear interpolation of `c` (coarse, ncx × ncy) added onto `f` (2ncx − 1 …).

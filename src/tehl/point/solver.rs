@@ -5,7 +5,8 @@
 //! same scale in y so the kernel is the plain 1/r), the rigid-body gap H00 (H = h R_x/a_x²),
 //! and the temperatures T(x, y, z) across the film. Equations: the generalised Reynolds
 //! equation in x and y with the across-film (Newtonian / Ree–Eyring, thermal) coefficients of
-//! `film/rheology.rs`, the Boussinesq deformation (`dcfft.rs`), P ≥ 0, the load balance ∬p = F;
+//! `film/rheology.rs`, the Boussinesq deformation (`dcfft.rs`), P ≥ 0, the inlet's far field on
+//! the boundary and the load balance ∬p = F less the far field's load outside (`far_field.rs`);
 //! the energy equation of `film/thermal.rs` on every line y = const of the grid.
 //!
 //! Method: FAS multigrid with a full-multigrid start (`multigrid.rs`) from the dry Hertz
@@ -40,6 +41,7 @@
 
 use super::error::PointError;
 use super::extrema;
+use super::far_field;
 use super::multigrid::{
     central_value, CycleRecord, Multigrid, Physics, SolveForm, MAX_CYCLES_EXTENSION,
 };
@@ -58,6 +60,12 @@ use serde::Serialize;
 /// validation's circle and ellipse, less after the next (docs/tehl-point.md); a larger one is an
 /// iterate far from the solution, where a Hertz-shaped step is no estimate of the error.
 const LOAD_STEP_CAP: f64 = 1.0e-3;
+
+/// The largest part of F the far field may carry outside the domain (`far_field.rs`): the
+/// far-field pressure is a first-order account of the load beyond the edge, good while the
+/// edge is far enough for the rigid gap to dominate; past half the load the domain, not the
+/// inlet, is what the solve would describe.
+const MAX_OUTSIDE_LOAD: f64 = 0.5;
 
 /// Nodes per outlet film length √(2 R_x h_c) below which the grid does not carry the exit
 /// constriction: the report says so and names the grid that would. At this many the
@@ -150,7 +158,8 @@ pub struct PointSolution {
     /// Secant stiffness per unit length on the centre line ∫ p/h dx at y = 0, N/m² (the line
     /// solver's quantity).
     pub k_oil_centre_n_per_m2: f64,
-    /// Load integral ∬ p dA, N.
+    /// Load integral ∬ p dA, N: over the domain, plus the load the inlet's far field carries
+    /// outside it (`outside_load_fraction` of F).
     pub load_integral_n: f64,
     /// V-cycles on the finest grid after the full-multigrid start (isothermal and thermal).
     pub cycles: usize,
@@ -181,6 +190,9 @@ pub struct PointSolution {
     pub relaxation: f64,
     /// Domain [X_in, X_out, Y_e] in semi-axes a_x (Y ∈ [−Y_e, Y_e]).
     pub domain_semi_axes: [f64; 3],
+    /// The part of F the inlet's far field carries outside the domain, which the domain's
+    /// pressures leave to it (`tehl.point.far_field`; 0 when off; `far_field.rs`).
+    pub outside_load_fraction: f64,
     /// Nodes per outlet film length: √(2 R_x h_c) over the finest grid's spacing in x (at
     /// the converged h_c). Below [`MIN_FILM_NODES`] the grid does not carry the exit
     /// constriction and h_c is the grid's (docs/tehl-point.md, "Films the grid cannot carry").
@@ -563,6 +575,25 @@ impl PointSolver {
         let x_in = -(p.inlet_semi_axes.max(1.0 + p.inlet_film_lengths * len));
         let x_out = p.outlet_semi_axes.max(1.0 + p.outlet_film_lengths * len);
         let y_e = (p.side_semi_axes * k).max(k + p.side_film_lengths * len / lambda.sqrt());
+        let (outside, far) = if p.far_field {
+            let (rx, ry) = (c.rx_m, c.ry_m);
+            let out =
+                far_field::outside_load_n(rx, ry, c.u_e, lub.eta0_pa_s, h_c, x_in * a, y_e * a);
+            let coefficient = far_field::coefficient(rx, ry, c.u_e, lub.eta0_pa_s);
+            (out / c.load_n, coefficient * a / (hz.p_h_pa * hs * hs))
+        } else {
+            (0.0, 0.0)
+        };
+        if outside.is_nan() || outside >= MAX_OUTSIDE_LOAD {
+            return Err(PointError::OutOfRange {
+                quantity: "outside_load_fraction",
+                value: outside,
+                limit: MAX_OUTSIDE_LOAD,
+                reason: "the inlet's far field outside the domain carries that part of the \
+                         load: a larger domain is needed (tehl.point.inlet_film_lengths, \
+                         side_film_lengths)",
+            });
+        }
         self.ph = Physics {
             a,
             p_h: hz.p_h_pa,
@@ -574,7 +605,9 @@ impl PointSolver {
             c_d: 2.0 * hz.p_h_pa * c.rx_m / (std::f64::consts::PI * e * a),
             lambda,
             h_ref,
-            load: c.load_n / (hz.p_h_pa * a * a),
+            load: c.load_n * (1.0 - outside) / (hz.p_h_pa * a * a),
+            outside,
+            far,
             law: Law::of(lub),
             thermal: false,
             x0: x_in,
@@ -969,7 +1002,7 @@ impl PointSolver {
             traction: -traction / f,
             k_oil_secant_n_per_m: stiff * ph.p_h * area / ph.hs,
             k_oil_centre_n_per_m2: centre_stiff * ph.p_h * ph.a * hx / ph.hs,
-            load_integral_n: load * ph.p_h * area,
+            load_integral_n: load * ph.p_h * area + ph.outside * f,
             cycles: self.cycles,
             thermal_updates: updates,
             work_units: self.mg.work_units,
@@ -984,6 +1017,7 @@ impl PointSolver {
             retried: self.mg.form.is_retry(),
             relaxation: self.mg.relax_scale,
             domain_semi_axes: [ph.x0, ph.x0 + ph.lx, -ph.y0],
+            outside_load_fraction: ph.outside,
             film_nodes: film_nodes(h_c_m, self.contact.rx_m, ph.a * lv.hx),
             nodes: [nx, ny, nz],
             levels: self.mg.active_levels(),
@@ -1090,6 +1124,8 @@ fn blank_physics() -> Physics {
         lambda: 1.0,
         h_ref: 1.0,
         load: 1.0,
+        outside: 0.0,
+        far: 0.0,
         law: Law::Newtonian,
         thermal: false,
         x0: 0.0,
