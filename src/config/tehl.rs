@@ -438,6 +438,8 @@ pub struct PointConfig {
     /// residual is already below `tolerance` (default 4).
     pub thermal_cycles: usize,
     /// Temperature updates at most (default 100; the thermal chart's M 500, L 20 cell takes 47).
+    /// The temperature iteration's V-cycles, counted from its start (not the isothermal
+    /// solve's), are at most `max_cycles` + this × `thermal_cycles`.
     pub max_thermal_updates: usize,
     /// Temperature change below which the point solver's temperature iteration has
     /// converged, K (default 0.01; the line solver keeps `tehl.tolerance_t_k`, 1e-3). The

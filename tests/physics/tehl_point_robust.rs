@@ -405,3 +405,41 @@ fn a_station_flipping_at_its_fold_takes_the_finer_film() {
     };
     converged_on_the_finer_film(&mut s, &c);
 }
+
+/// The temperature iteration's cycle budget (`tehl.point.max_cycles` + `max_thermal_updates`
+/// × `thermal_cycles`) counts the cycles from the start of the iteration, not the isothermal
+/// solve's (docs/tehl-point.md, "Draws 7 and 43, looked at again": seed 2's draw 43 took 240
+/// isothermal cycles, and they ended its temperature iteration at update 81). The thermal
+/// chart's M 500, L 6 cell (65 nodes, u_e 0.065 m/s, a film that hardly heats) with
+/// `max_cycles` 140, 5 updates and 4 cycles per update: its isothermal solve takes more
+/// cycles (168, past `max_cycles`) than that budget (160), its
+/// temperature iteration far fewer (4 in 2 updates). Counted from the isothermal solve's first cycle, the budget was spent at the
+/// first update ("did not converge in … V-cycles").
+#[test]
+fn the_thermal_cycle_budget_leaves_out_the_isothermal_cycles() {
+    let mut cfg = barus_lubricant(true);
+    cfg.rheology = gearsweep::config::Rheology::Eyring;
+    let lub = Lubricant::new(&cfg, &SolidsConfig::default());
+    let c = point_contact_for(500.0, 6.0, 0.02, 1.0);
+    let mut settings = TehlConfig::default();
+    settings.point.nodes = 65;
+    settings.point.max_cycles = 140;
+    settings.point.max_thermal_updates = 5;
+    settings.point.thermal_cycles = 4;
+    let pc = &settings.point;
+    let budget = pc.max_cycles + pc.max_thermal_updates * pc.thermal_cycles;
+    let mut s = PointSolver::new(&settings);
+    let iso = s
+        .solve(&c, &lub, Temperature::Isothermal)
+        .unwrap_or_else(|e| panic!("{c:?}: {e}"));
+    let f = s
+        .solve(&c, &lub, Temperature::Thermal)
+        .unwrap_or_else(|e| panic!("{c:?}: {e}"));
+    println!(
+        "M 500 L 6 thermal: {} isothermal cycles, {} in all, {} updates, budget {budget}",
+        iso.cycles, f.cycles, f.thermal_updates
+    );
+    assert!(iso.cycles > budget, "{iso:?}");
+    assert!(f.thermal_updates >= 2 && f.cycles > iso.cycles, "{f:?}");
+    assert!(f.cycles - iso.cycles <= budget, "{f:?}");
+}

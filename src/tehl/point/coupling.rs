@@ -29,7 +29,9 @@ use crate::tehl::film::{HeatBudget, Lubricant, ThermalProgress};
 /// energy sweep on every row y ≥ 0 (the field the iteration works on; mirrored onto y < 0
 /// before the pressures use it), the pressures re-converged by at most
 /// `tehl.point.thermal_cycles` V-cycles after each update, to a tolerance forced by the
-/// temperature change (module doc).
+/// temperature change (module doc); at most `max_cycles` + `max_thermal_updates` ×
+/// `thermal_cycles` cycles, counted from the start of the iteration
+/// (`PointSolver::thermal_budget_spent`).
 impl CoupledFilm for PointSolver {
     type Solution = PointSolution;
     type Error = PointError;
@@ -77,7 +79,7 @@ impl CoupledFilm for PointSolver {
         // held up by the last update is no stall of the relaxation)
         self.mg.clear_window();
         let pc = &self.cfg.point;
-        let (cycles, updates, max) = (pc.thermal_cycles, pc.max_thermal_updates, pc.max_cycles);
+        let cycles = pc.thermal_cycles;
         // at least one cycle: pressures left within their tolerance would otherwise stay
         // frozen while the temperatures settle for them, and the cycle that finally follows
         // moves the field by more than `tolerance_t_k` again (docs/tehl-point.md, "Robustness")
@@ -97,7 +99,7 @@ impl CoupledFilm for PointSolver {
             }
             Err(e) => return Err(e),
         };
-        if self.cycles > max + updates * cycles {
+        if self.thermal_budget_spent() {
             return Err(self.not_converged(&rec, change));
         }
         Ok(self.is_converged(&rec))

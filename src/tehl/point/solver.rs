@@ -250,6 +250,10 @@ pub struct PointSolver {
     hertz_k: f64,
     a_y: f64,
     pub(super) cycles: usize,
+    /// `cycles` when the temperature iteration began (`thermal_phase`): its cycle budget,
+    /// `tehl.point.max_cycles` + `max_thermal_updates` × `thermal_cycles`, counts only the
+    /// cycles run since, not the isothermal solve's (`coupling.rs`, `reconverge`).
+    pub(super) thermal_start_cycles: usize,
     /// The continuation of the current solve: steps, start fraction, dropped levels.
     continuation_steps: usize,
     load_fraction_start: f64,
@@ -314,6 +318,7 @@ impl PointSolver {
             hertz_k: 1.0,
             a_y: 1.0,
             cycles: 0,
+            thermal_start_cycles: 0,
         }
     }
 
@@ -396,6 +401,7 @@ impl PointSolver {
         check_range(c, lub)?;
         self.mg.reset_guards();
         self.cycles = 0;
+        self.thermal_start_cycles = 0;
         self.continuation_steps = 0;
         self.load_fraction_start = 1.0;
         self.dropped_levels = 0;
@@ -498,6 +504,7 @@ impl PointSolver {
             return Ok(self.finish(lub, 0, 0.0));
         }
         self.ph.thermal = true;
+        self.thermal_start_cycles = self.cycles;
         self.mg.clear_window();
         let (cfg, pc) = (&self.cfg, &self.cfg.point);
         let prm = CouplingParams {
@@ -797,6 +804,17 @@ impl PointSolver {
         self.mg.clear_window();
         self.converge(lub, (0, self.cfg.point.max_cycles), 0.0)?;
         Ok(())
+    }
+
+    /// Whether the temperature iteration has run more V-cycles than its budget,
+    /// `tehl.point.max_cycles` + `max_thermal_updates` × `thermal_cycles`, counted from the
+    /// start of the iteration ([`Self::thermal_start_cycles`]): the isothermal solve's cycles,
+    /// which may run past `max_cycles` (the extension, the retry, the continuation), are not
+    /// the temperature iteration's (docs/tehl-point.md, "Draws 7 and 43, looked at again").
+    pub(super) fn thermal_budget_spent(&self) -> bool {
+        let pc = &self.cfg.point;
+        let budget = pc.max_cycles + pc.max_thermal_updates * pc.thermal_cycles;
+        self.cycles - self.thermal_start_cycles > budget
     }
 
     pub(super) fn is_converged(&self, rec: &CycleRecord) -> bool {
@@ -1269,6 +1287,42 @@ mod tests {
                     assert!(film >= MIN_FILM_NODES);
                 }
             }
+        }
+    }
+
+    /// The temperature iteration's cycle budget, `max_cycles` + `max_thermal_updates` ×
+    /// `thermal_cycles`, counts from the iteration's start: a thermal solve records the cycles
+    /// its isothermal solve took (the isothermal solve of the same contact's), and cycles
+    /// before that record do not spend the budget (seed 2's draw 43 took 240 isothermal
+    /// cycles, past `max_cycles`, and they ended its temperature iteration at update 81,
+    /// docs/tehl-point.md "Draws 7 and 43, looked at again").
+    #[test]
+    fn the_thermal_cycle_budget_counts_from_the_temperature_iteration() {
+        let lub = Lubricant::new(&LubricantConfig::default(), &SolidsConfig::default());
+        let mut cfg = TehlConfig::default();
+        cfg.point.nodes = 65;
+        let mut s = PointSolver::new(&cfg);
+        let c = PointContact {
+            load_n: 300.0,
+            rx_m: 0.02,
+            ry_m: 0.02,
+            u_e: 5.0,
+            u_s: 2.0,
+        };
+        let iso = s.solve(&c, &lub, Temperature::Isothermal).unwrap();
+        assert_eq!(s.thermal_start_cycles, 0);
+        let t = s.solve(&c, &lub, Temperature::Thermal).unwrap();
+        assert_eq!(t.nodes[2], cfg.film_layers, "{t:?}");
+        assert!(iso.cycles > 0 && t.cycles > iso.cycles, "{iso:?} {t:?}");
+        assert_eq!(s.thermal_start_cycles, iso.cycles);
+        let pc = &cfg.point;
+        let budget = pc.max_cycles + pc.max_thermal_updates * pc.thermal_cycles;
+        for start in [0, iso.cycles, 2 * pc.max_cycles] {
+            s.thermal_start_cycles = start;
+            s.cycles = start + budget;
+            assert!(!s.thermal_budget_spent(), "{start}");
+            s.cycles += 1;
+            assert!(s.thermal_budget_spent(), "{start}");
         }
     }
 
