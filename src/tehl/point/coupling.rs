@@ -29,7 +29,8 @@ use crate::tehl::film::{HeatBudget, Lubricant, ThermalProgress};
 /// energy sweep on every row y ≥ 0 (the field the iteration works on; mirrored onto y < 0
 /// before the pressures use it), the pressures re-converged by at most
 /// `tehl.point.thermal_cycles` V-cycles after each update, to a tolerance forced by the
-/// temperature change (module doc); at most `max_cycles` + `max_thermal_updates` ×
+/// temperature change (module doc), the relaxation factor one step of its recovery at each
+/// update (`Multigrid::recover_relaxation`); at most `max_cycles` + `max_thermal_updates` ×
 /// `thermal_cycles` cycles, counted from the start of the iteration
 /// (`PointSolver::thermal_budget_spent`).
 impl CoupledFilm for PointSolver {
@@ -76,8 +77,9 @@ impl CoupledFilm for PointSolver {
     fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, PointError> {
         self.mirror_temperatures();
         // new temperatures, a new problem: the cycles' stall window starts afresh (a residual
-        // held up by the last update is no stall of the relaxation)
-        self.mg.clear_window();
+        // held up by the last update is no stall of the relaxation), and the relaxation
+        // factor takes one step of its recovery (`Multigrid::recover_relaxation`)
+        self.mg.recover_relaxation();
         let pc = &self.cfg.point;
         let cycles = pc.thermal_cycles;
         // at least one cycle: pressures left within their tolerance would otherwise stay

@@ -55,8 +55,9 @@
 //! Guards (docs/tehl-point.md "Robustness"): every cycle is tried from a saved P and H00 and
 //! refused when its residual is not finite or grows more than tenfold — restored, the
 //! relaxation factor halved, retried at most six times; a stall over four cycles lowers the
-//! factor's ceiling, a run of fast cycles lets it grow back. The start may be made on a finer
-//! level than the coarsest (`Multigrid::start`) while the cycles keep every level.
+//! factor's ceiling, a run of fast cycles (or a temperature update, one step) lets it grow
+//! back. The start may be made on a finer level than the coarsest (`Multigrid::start`) while
+//! the cycles keep every level.
 //!
 //! Transfers: injection of P, full weighting of the residual (set to zero where P = 0 and the
 //! equation asks for negative pressure), bilinear interpolation of the coarse-grid correction
@@ -844,6 +845,18 @@ impl Multigrid {
         self.good_streak = 0;
         self.recent = [f64::INFINITY; STALL_WINDOW];
         self.best = f64::INFINITY;
+    }
+
+    /// A new temperature field (`PointSolver::reconverge`): the factor grown once by
+    /// [`RECOVERY`] (up to the ceiling) and the residual window forgotten. The few cycles after
+    /// a temperature update seldom give [`RECOVERY_STREAK`] cycles in a row that each halve
+    /// the residual, so a factor the isothermal solve left low stayed low through the whole
+    /// temperature iteration (seed 2's draw 43: 0.031 for 100 updates, the pressures lagging
+    /// the temperatures; docs/tehl-point.md "Draws 7 and 43, looked at again"). The guards
+    /// still act on every cycle: a refusal halves the factor and lowers the ceiling as before.
+    pub fn recover_relaxation(&mut self) {
+        self.relax_scale = (RECOVERY * self.relax_scale).min(self.relax_ceiling);
+        self.clear_window();
     }
 
     /// Forget the smallest accepted residual (a new run of cycles towards convergence).
