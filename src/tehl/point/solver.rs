@@ -52,7 +52,7 @@ use crate::tehl::film::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use crate::tehl::film::flow::{NodeState, SweepContact, SweepFields, SweepInput};
 use crate::tehl::film::rheology::{Column, Law};
 use crate::tehl::film::thermal::{conduction_heat_floor, Thermal};
-use crate::tehl::film::{HeatBudget, Lubricant, PointContact, Temperature};
+use crate::tehl::film::{HeatBudget, Lubricant, PointContact, Temperature, ThermalProgress};
 use serde::Serialize;
 
 /// Largest relative load defect the finest grid's load step removes
@@ -342,7 +342,8 @@ impl PointSolver {
     /// that diverges with a station of the energy equation left without a root (settled so,
     /// not settling, or rising past `tehl.max_temperature_k`: no runaway then,
     /// `film/coupling.rs`; at the last update or at any since the last restart, for a station
-    /// flipping between its root and a rootless point) is repeated on
+    /// flipping between its root and a rootless point), or that ran out of its updates with its
+    /// change still falling (`ran_out_converging`), is repeated on
     /// `tehl.fallback_film_layers` layers (the line solver's
     /// finer film: a fold of the discrete station, not of the energy balance,
     /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
@@ -359,8 +360,10 @@ impl PointSolver {
             Err(PointError::ThermalDiverged {
                 station_residual_k,
                 progress,
+                reason,
                 ..
-            }) if station_residual_k.max(progress.worst_station_k) > tolerance
+            }) if (station_residual_k.max(progress.worst_station_k) > tolerance
+                || ran_out_converging(reason, &progress))
                 && layers > self.nz =>
             {
                 self.solve_on_finer_film(c, lub, temperature, layers)
@@ -1151,6 +1154,16 @@ fn blank_physics() -> Physics {
         lx: 1.0,
         ly: 1.0,
     }
+}
+
+/// Whether a temperature iteration ran out of its updates while its change was still falling
+/// (the smallest change at the last update): [`PointSolver::solve`] repeats it on the finer
+/// film as it does a station left without a root. Measured (docs/tehl-point.md, "Draws 7 and
+/// 43, looked at again"): seed 1's draw 35 creeps on 11 layers, 0.94 per update, to 0.023 K at
+/// the 100th with every station solved, and converges on 21 in 38 updates; before the
+/// relaxation's recovery a station left 0.65 K off its root on the way sent it there.
+fn ran_out_converging(reason: &str, p: &ThermalProgress) -> bool {
+    reason == "too many updates" && p.best_update == p.updates
 }
 
 /// Whether the continuation may reach a contact whose direct solve failed with `e`: a
