@@ -105,6 +105,10 @@ const RELAXATION_CUT: f64 = 0.4;
 pub(in crate::tehl) const MIN_RELAXATION: f64 = 0.1;
 
 /// Updates over which a steady rise of the hottest film temperature marks a physical runaway.
+/// The reason of a temperature iteration that used its `max_thermal_updates` without
+/// converging (the solvers' `ThermalDiverged` errors).
+pub const TOO_MANY_UPDATES: &str = "too many updates";
+
 pub const RISING_UPDATES: usize = 5;
 
 /// The limits of one outer iteration.
@@ -491,7 +495,7 @@ fn check_progress<F: CoupledFilm>(
     if hottest.is_finite() && hottest <= prm.max_temperature_k {
         if hist.updates >= prm.budget {
             let p = hist.progress(change, hottest);
-            return Err(film.diverged(&p, "too many updates"));
+            return Err(film.diverged(&p, TOO_MANY_UPDATES));
         }
         if hist.stalled(prm.stall_updates) {
             let p = hist.progress(change, hottest);

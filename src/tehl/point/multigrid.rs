@@ -124,7 +124,7 @@ pub(super) struct Physics {
 }
 
 impl Physics {
-    /// The far field's P at (X, Y) on the boundary (0 where X ≥ 0: cavitated).
+    /// The far field's P at (X, Y) (0 where X ≥ 0: cavitated).
     pub fn edge_pressure(&self, x: f64, y: f64) -> f64 {
         if x >= 0.0 || self.far == 0.0 {
             return 0.0;
@@ -185,9 +185,10 @@ pub(super) struct Level {
     pub res: Vec<f64>,
     /// P as injected from the finer grid (for the correction).
     pub p_start: Vec<f64>,
-    /// P on the boundary nodes: the inlet's far field (`far_field.rs`; zero where X ≥ 0, zero
-    /// everywhere with `tehl.point.far_field` off), zero inside.
-    edge: Vec<f64>,
+    /// The inlet's far field P_far at every node (`far_field.rs`; zero where X ≥ 0, zero
+    /// everywhere with `tehl.point.far_field` off): the boundary's P, and inside the floor the
+    /// far-field load step leaves unscaled.
+    far: Vec<f64>,
     /// P and H00 before the cycle being tried (restored when it is refused).
     p_save: Vec<f64>,
     h00_save: f64,
@@ -239,7 +240,7 @@ impl Level {
             f: z(m),
             res: z(m),
             p_start: z(m),
-            edge: z(m),
+            far: z(m),
             p_save: z(m),
             h00_save: 0.0,
             ex: z(m),
@@ -270,9 +271,9 @@ impl Level {
     fn set_domain(&mut self, ph: &Physics) {
         self.hx = ph.lx / (self.nx - 1) as f64;
         self.hy = ph.ly / (self.ny - 1) as f64;
-        for c in ring(self.nx, self.ny) {
+        for c in 0..self.nx * self.ny {
             let (x, y) = self.xy(ph, c % self.nx, c / self.nx);
-            self.edge[c] = ph.edge_pressure(x, y);
+            self.far[c] = ph.edge_pressure(x, y);
         }
         self.fft.set_kernel(self.hx, self.hy, ph.c_d);
         let k = |m: f64, n: f64| ph.c_d * cell_coefficient(m, n, self.hx, self.hy);
@@ -307,7 +308,7 @@ impl Level {
         }
         self.fft.convolve(&self.p, &mut self.hd);
         for c in ring(nx, ny) {
-            self.p[c] = self.edge[c];
+            self.p[c] = self.far[c];
         }
         for j in 0..self.ny {
             let y = ph.y0 + j as f64 * self.hy;
@@ -337,9 +338,8 @@ impl Level {
         let mut excess = 0.0;
         for j in 1..self.ny - 1 {
             for i in 1..self.nx - 1 {
-                let (x, y) = self.xy(ph, i, j);
                 let c = j * self.nx + i;
-                excess += self.p[c] - self.p[c].min(ph.edge_pressure(x, y));
+                excess += self.p[c] - self.p[c].min(self.far[c]);
             }
         }
         let s = (self.g - self.load()) / (cell * excess);
@@ -349,10 +349,9 @@ impl Level {
         let deformation = central_value(self, ph, &self.hd);
         for j in 1..self.ny - 1 {
             for i in 1..self.nx - 1 {
-                let (x, y) = self.xy(ph, i, j);
                 let c = j * self.nx + i;
                 let p = self.p[c];
-                self.p[c] = p + s * (p - p.min(ph.edge_pressure(x, y)));
+                self.p[c] = p + s * (p - p.min(self.far[c]));
             }
         }
         self.h00 -= s * deformation;

@@ -817,7 +817,7 @@ impl PointSolver {
     pub(super) fn thermal_budget_spent(&self) -> bool {
         let pc = &self.cfg.point;
         let budget = pc.max_cycles + pc.max_thermal_updates * pc.thermal_cycles;
-        self.cycles - self.thermal_start_cycles > budget
+        self.cycles.saturating_sub(self.thermal_start_cycles) > budget
     }
 
     pub(super) fn is_converged(&self, rec: &CycleRecord) -> bool {
@@ -1163,7 +1163,7 @@ fn blank_physics() -> Physics {
 /// the 100th with every station solved, and converges on 21 in 38 updates; before the
 /// relaxation's recovery a station left 0.65 K off its root on the way sent it there.
 fn ran_out_converging(reason: &str, p: &ThermalProgress) -> bool {
-    reason == "too many updates" && p.best_update == p.updates
+    reason == coupling::TOO_MANY_UPDATES && p.best_update == p.updates
 }
 
 /// Whether the continuation may reach a contact whose direct solve failed with `e`: a
