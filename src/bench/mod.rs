@@ -53,6 +53,7 @@ mod env;
 mod point_draws;
 pub mod point_envelope;
 mod point_fmg;
+mod point_study;
 mod scale;
 
 /// A benchmark section: name, one line on what it measures, and the function.
@@ -137,6 +138,11 @@ pub const SECTIONS: &[Section] = &[
         name: "point-fmg",
         about: "point-contact TEHL: the full-multigrid start and each cycle after it on the validation's ellipse k4.5-M100-L10 (129 nodes, isothermal): residual, load defect, h_c/H_ref, work units",
         run: point_fmg::run,
+    },
+    Section {
+        name: "point-study",
+        about: "point-contact TEHL at the study's two points (Table 4, the load read as newtons) at R_y = 10 R_x and at the R_y of the study's p_max, thermal and isothermal on 129 nodes, against its Table 5, Hamrock-Dowson and the line solver",
+        run: point_study::run,
     },
     Section {
         name: "point-envelope",

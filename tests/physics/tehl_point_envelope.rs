@@ -206,3 +206,38 @@ fn light_loads_carry_the_film_of_an_unbounded_inlet() {
     let moved = large / small - 1.0;
     assert!(moved.abs() < 0.08, "the domain moves h_c by {moved:+.3}");
 }
+
+/// A domain that would leave half of the load or more to the far field outside it is refused
+/// before any cycle, with the quantity named: M 1, L 10 on a circle, its domain cut to the
+/// smallest the keys allow (1.2 a_x upstream, 1.2 a_y to the side, no film lengths; measured: 0.823 of F outside).
+#[test]
+fn a_domain_leaving_half_the_load_outside_is_refused() {
+    use gearsweep::config::{SolidsConfig, TehlConfig};
+    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
+    use gearsweep::tehl::{Lubricant, PointError, PointSolver, Temperature};
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    let mut cfg = TehlConfig::default();
+    cfg.point.nodes = 65;
+    cfg.point.inlet_semi_axes = 1.2;
+    cfg.point.inlet_film_lengths = 0.0;
+    cfg.point.side_semi_axes = 1.2;
+    cfg.point.side_film_lengths = 0.0;
+    let c = point_contact_for(1.0, 10.0, 0.02, 1.0);
+    match PointSolver::new(&cfg).solve(&c, &lub, Temperature::Isothermal) {
+        Err(PointError::OutOfRange {
+            quantity, value, ..
+        }) => {
+            assert_eq!(quantity, "outside_load_fraction");
+            eprintln!("outside load fraction {value:.3}");
+            assert!((0.5..1.0).contains(&value), "fraction {value}");
+        }
+        other => panic!("expected the refusal, got {other:?}"),
+    }
+    // the default domain of the same contact keeps it inside
+    cfg = TehlConfig::default();
+    cfg.point.nodes = 65;
+    let f = PointSolver::new(&cfg)
+        .solve(&c, &lub, Temperature::Isothermal)
+        .unwrap();
+    assert!(f.outside_load_fraction < 0.5);
+}
