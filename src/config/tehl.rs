@@ -461,7 +461,10 @@ pub struct PointConfig {
     /// Newton's forcing term. Pressures held at `tolerance` alone move the temperatures by
     /// more than `tolerance_t_k` with each cycle where the cycles are slow, and the
     /// temperature iteration creeps there (measured: the thermal chart's M 500, L 20 cell,
-    /// docs/tehl-point.md "Thermal (not in CI)"). Between 0 and 100 K.
+    /// docs/tehl-point.md "Thermal (not in CI)"). After such an update the cycles' stall
+    /// window also runs on from the last update's, so that a residual the relaxation holds
+    /// up across updates lowers the relaxation factor (docs/tehl-point.md "Seed 3's 200
+    /// draws"). Between 0 and 100 K.
     pub thermal_forcing_k: f64,
     /// The inlet's far field on the domain's edge and beyond (default true; false: P = 0 on
     /// the edge and all of F on the domain). Far from the contact the inlet pressure is the

@@ -443,3 +443,23 @@ fn the_thermal_cycle_budget_leaves_out_the_isothermal_cycles() {
     assert!(f.thermal_updates >= 2 && f.cycles > iso.cycles, "{f:?}");
     assert!(f.cycles - iso.cycles <= budget, "{f:?}");
 }
+
+/// Seed 3's draws 19, 31 and 135 (docs/tehl-point.md "Seed 3's 200 draws"; 182 s of
+/// CPU). Draw 19 (F 2343.5 N, 13.28 m/s): the pressures' residual stood at 8.05e-5 for 88
+/// updates while the temperatures settled for them, the stall rule's window cleared at every
+/// update; kept across small updates, the pressures converge and so does the film, on the
+/// 21-layer fallback. Draw 31 (F 1084.6 N, 0.95 m/s, M 2061): the same, on 11 layers. Draw 135
+/// (F 114 N, 19.63 m/s, M 16): out of updates on 11 layers with its change not at its
+/// smallest at the last one; the fallback is taken for any run out of updates and converges.
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn held_pressures_and_swinging_changes_reach_the_film() {
+    let draws = point_draws(3, 136);
+    let mut s = solver(129);
+    let f = converged_on_the_finer_film(&mut s, &draws[19]);
+    assert!(f.residual < 2e-5, "{f:?}");
+    let f = solve(&mut s, &draws[31], Temperature::Thermal);
+    assert_eq!(f.nodes[2], 11, "{f:?}");
+    assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
+    converged_on_the_finer_film(&mut s, &draws[135]);
+}

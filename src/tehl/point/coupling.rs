@@ -19,6 +19,16 @@
 //! 0.18, 0.083, 0.038, 0.020, 0.0085 K: the map itself contracts) and converges in 14 updates;
 //! with the forcing at 0.5 K (0.2 K, 0.1 K) in 47 updates and 257 cycles (61 and 246; fails),
 //! the pressures ending at 4e-7. The other 15 cells of that chart take 0–6 more cycles.
+//!
+//! After an update whose change is below `thermal_forcing_k` the cycles' stall window is kept
+//! across the updates. Cleared at every update, it never filled within the `thermal_cycles` (4)
+//! of one update, and the stall rule could not act during the temperature iteration. Measured
+//! on seed 3's draw 19 (F 2343.5 N, R_x 36.89 mm, R_y/R_x 3.69, u_e 13.28 m/s, SRR 0.42, 129
+//! nodes; docs/tehl-point.md "Seed 3's 200 draws"): the residual stood at 8.050e-5 (the
+//! tolerance 2e-5) from update 12 to update 100 at the factor 1, while the temperatures settled
+//! to 1e-7 K for those unconverged pressures, on 11 layers and on the 21 of the fallback alike.
+//! With the window kept the stall rule lowered the factor (1 → 0.35), the pressures converged
+//! (1–3e-7), and the temperatures moved 7 K to the field of the converged pressures.
 
 use super::error::PointError;
 use super::solver::{PointSolution, PointSolver};
@@ -76,22 +86,28 @@ impl CoupledFilm for PointSolver {
 
     fn reconverge(&mut self, lub: &Lubricant, change: f64) -> Result<bool, PointError> {
         self.mirror_temperatures();
-        // new temperatures, a new problem: the cycles' stall window starts afresh (a residual
-        // held up by the last update is no stall of the relaxation), and the relaxation
-        // factor takes one step of its recovery (`Multigrid::recover_relaxation`)
-        self.mg.recover_relaxation();
         let pc = &self.cfg.point;
-        let cycles = pc.thermal_cycles;
+        let forcing = pc.thermal_forcing_k;
+        // new temperatures, a new problem: the relaxation factor takes one step of its
+        // recovery (`Multigrid::recover_relaxation`), and after a large change the cycles'
+        // stall window starts afresh (a residual held up by the update is no stall of the
+        // relaxation); after a change below the forcing's `thermal_forcing_k` the problem is
+        // nearly the last one and the window runs on across the updates, so that a residual
+        // held up by the relaxation is a stall (module doc: seed 3's draw 19)
+        self.mg
+            .recover_relaxation(forcing > 0.0 && change < forcing);
         // at least one cycle: pressures left within their tolerance would otherwise stay
         // frozen while the temperatures settle for them, and the cycle that finally follows
-        // moves the field by more than `tolerance_t_k` again (docs/tehl-point.md, "Robustness")
-        // the forcing: below `thermal_forcing_k` the pressures to a tolerance in proportion
-        // to the change (module doc)
-        let forcing = pc.thermal_forcing_k;
-        let target = if forcing > 0.0 && change < forcing {
-            pc.tolerance * change / forcing
+        // moves the field by more than `tolerance_t_k` again (docs/tehl-point.md, "Robustness");
+        // below `thermal_forcing_k` the pressures to a tolerance in proportion to the change
+        // (module doc); once the temperatures have settled and only the pressures keep the
+        // iteration going, a run of up to `max_cycles` cycles of their own
+        let (cycles, target) = if change < self.cfg.tolerance_t_k {
+            (pc.max_cycles, pc.tolerance)
+        } else if forcing > 0.0 && change < forcing {
+            (pc.thermal_cycles, pc.tolerance * change / forcing)
         } else {
-            pc.tolerance
+            (pc.thermal_cycles, pc.tolerance)
         };
         let rec = match self.converge_to(lub, (1, cycles), change, target) {
             Ok(r) => r,

@@ -847,15 +847,19 @@ impl Multigrid {
     }
 
     /// A new temperature field (`PointSolver::reconverge`): the factor grown once by
-    /// [`RECOVERY`] (up to the ceiling) and the residual window forgotten. The few cycles after
+    /// [`RECOVERY`] (up to the ceiling) and, unless `keep_window` (a small change of the
+    /// temperatures, whose problem is nearly the last one), the residual window forgotten. The
+    /// few cycles after
     /// a temperature update seldom give [`RECOVERY_STREAK`] cycles in a row that each halve
     /// the residual, so a factor the isothermal solve left low stayed low through the whole
     /// temperature iteration (seed 2's draw 43: 0.031 for 100 updates, the pressures lagging
     /// the temperatures; docs/tehl-point.md "Draws 7 and 43, looked at again"). The guards
     /// still act on every cycle: a refusal halves the factor and lowers the ceiling as before.
-    pub fn recover_relaxation(&mut self) {
+    pub fn recover_relaxation(&mut self, keep_window: bool) {
         self.relax_scale = (RECOVERY * self.relax_scale).min(self.relax_ceiling);
-        self.clear_window();
+        if !keep_window {
+            self.clear_window();
+        }
     }
 
     /// Forget the smallest accepted residual (a new run of cycles towards convergence).
@@ -1344,6 +1348,35 @@ fn coefficients(lv: &mut Level, col: &mut Column, lub: &Lubricant, ph: &Physics,
                 lv.ex[c] = 0.0;
                 lv.tx[c] = 0.0;
                 lv.ey[c] = 0.0;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A residual held flat over the updates of a temperature iteration, four cycles per
+    /// update (`tehl.point.thermal_cycles`): the window cleared at every update never fills
+    /// and the factor stays at 1 (seed 3's draw 19, 8.05e-5 for 88 updates); kept across
+    /// small updates, the stall rule lowers the ceiling to its floor.
+    #[test]
+    fn a_residual_held_across_small_updates_is_a_stall() {
+        let cfg = PointConfig::default();
+        for keep in [false, true] {
+            let mut mg = Multigrid::new(&cfg, 11, true);
+            for _ in 0..20 {
+                mg.recover_relaxation(keep);
+                for _ in 0..4 {
+                    mg.adapt(8.05e-5, 8.05e-5);
+                }
+            }
+            if keep {
+                assert_eq!(mg.relax_ceiling, STALL_FLOOR);
+                assert!(mg.relax_scale <= STALL_FLOOR, "{}", mg.relax_scale);
+            } else {
+                assert_eq!((mg.relax_ceiling, mg.relax_scale), (1.0, 1.0));
             }
         }
     }

@@ -52,7 +52,7 @@ use crate::tehl::film::coupling::{HEAT_BUDGET_TOLERANCE, MIN_RELAXATION};
 use crate::tehl::film::flow::{NodeState, SweepContact, SweepFields, SweepInput};
 use crate::tehl::film::rheology::{Column, Law};
 use crate::tehl::film::thermal::{conduction_heat_floor, Thermal};
-use crate::tehl::film::{HeatBudget, Lubricant, PointContact, Temperature, ThermalProgress};
+use crate::tehl::film::{HeatBudget, Lubricant, PointContact, Temperature};
 use serde::Serialize;
 
 /// Largest relative load defect the finest grid's load step removes
@@ -342,8 +342,8 @@ impl PointSolver {
     /// that diverges with a station of the energy equation left without a root (settled so,
     /// not settling, or rising past `tehl.max_temperature_k`: no runaway then,
     /// `film/coupling.rs`; at the last update or at any since the last restart, for a station
-    /// flipping between its root and a rootless point), or that ran out of its updates with its
-    /// change still falling (`ran_out_converging`), is repeated on
+    /// flipping between its root and a rootless point), or that ran out of its updates
+    /// (`ran_out_of_updates`), is repeated on
     /// `tehl.fallback_film_layers` layers (the line solver's
     /// finer film: a fold of the discrete station, not of the energy balance,
     /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
@@ -363,7 +363,7 @@ impl PointSolver {
                 reason,
                 ..
             }) if (station_residual_k.max(progress.worst_station_k) > tolerance
-                || ran_out_converging(reason, &progress))
+                || ran_out_of_updates(reason))
                 && layers > self.nz =>
             {
                 self.solve_on_finer_film(c, lub, temperature, layers)
@@ -1156,14 +1156,16 @@ fn blank_physics() -> Physics {
     }
 }
 
-/// Whether a temperature iteration ran out of its updates while its change was still falling
-/// (the smallest change at the last update): [`PointSolver::solve`] repeats it on the finer
-/// film as it does a station left without a root. Measured (docs/tehl-point.md, "Draws 7 and
-/// 43, looked at again"): seed 1's draw 35 creeps on 11 layers, 0.94 per update, to 0.023 K at
-/// the 100th with every station solved, and converges on 21 in 38 updates; before the
-/// relaxation's recovery a station left 0.65 K off its root on the way sent it there.
-fn ran_out_converging(reason: &str, p: &ThermalProgress) -> bool {
-    reason == coupling::TOO_MANY_UPDATES && p.best_update == p.updates
+/// Whether a temperature iteration ran out of its updates: [`PointSolver::solve`] repeats it
+/// on the finer film as it does a station left without a root. Measured (docs/tehl-point.md,
+/// "Draws 7 and 43, looked at again", "Seed 3's 200 draws"): seed 1's draw 35 creeps on 11
+/// layers, 0.94 per update, to 0.023 K at the 100th with every station solved, and converges
+/// on 21 in 38 updates; seed 3's draw 19 (after the stall rule's window kept across small
+/// updates) swings between 0.01 and 0.065 K on 11 layers for 60 updates and converges on 21.
+/// First only a run whose smallest change was at its last update took it (a change still
+/// falling); a swinging one is as much the coarse film's.
+fn ran_out_of_updates(reason: &str) -> bool {
+    reason == coupling::TOO_MANY_UPDATES
 }
 
 /// Whether the continuation may reach a contact whose direct solve failed with `e`: a
