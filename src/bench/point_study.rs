@@ -150,8 +150,20 @@ fn write_table(out: &mut String, points: &[Point]) -> std::fmt::Result {
     }
     writeln!(out, " |")?;
     writeln!(out, "|---{}|", "|---".repeat(3 * points.len()))?;
-    let none = |_: &StudyCase| String::new();
-    let dash = |_: &StudyCase| "—".to_string();
+    write_film_rows(out, points)?;
+    write_formula_and_heat_rows(out, points)
+}
+
+/// A study cell left empty, and one the study does not give.
+fn none(_: &StudyCase) -> String {
+    String::new()
+}
+fn dash(_: &StudyCase) -> String {
+    "—".to_string()
+}
+
+/// The rows of the pressure and the film.
+fn write_film_rows(out: &mut String, points: &[Point]) -> std::fmt::Result {
     row(out, "Hertz p_H GPa", points, none, |_, c| {
         format!("{:.4}", c.thermal.summary.p_hertz_gpa)
     })?;
@@ -184,7 +196,12 @@ fn write_table(out: &mut String, points: &[Point]) -> std::fmt::Result {
                 m.region, m.x_um, m.y_um, m.x_over_a_x
             )
         },
-    )?;
+    )
+}
+
+/// The rows of the isothermal film and the formula, the temperatures, the traction and the
+/// line solver.
+fn write_formula_and_heat_rows(out: &mut String, points: &[Point]) -> std::fmt::Result {
     row(out, "isothermal h_c / h_min μm", points, none, |_, c| {
         let s = &c.isothermal.summary;
         format!("{:.3} / {:.3}", s.h_c_um, s.h_min_um)
