@@ -81,6 +81,7 @@ impl CoupledFilm for PointSolver {
         lv.h00 = self.h00_best;
         let top = self.mg.levels.len() - 1;
         let rec = self.mg.measure(top, lub, &self.ph);
+        self.pressure_residual = rec.residual;
         self.is_converged(&rec)
     }
 
@@ -117,6 +118,7 @@ impl CoupledFilm for PointSolver {
             }
             Err(e) => return Err(e),
         };
+        self.pressure_residual = rec.residual;
         if self.thermal_budget_spent() {
             return Err(self.not_converged(&rec, change));
         }
@@ -161,6 +163,7 @@ impl CoupledFilm for PointSolver {
             reason,
             progress: *p,
             station_residual_k: self.station_residual_k,
+            pressure_residual: self.pressure_residual,
             layers: self.nz,
             load_n: self.contact.load_n,
         }

@@ -106,7 +106,7 @@ pub enum PointError {
         "point TEHL temperature iteration diverged ({reason}) after {} updates at \
          F = {load_n:.6e} N: last temperature change {:.3e} K, smallest {:.3e} K at update \
          {}, hottest film {:.1} K, largest station residual {station_residual_k:.2e} K, \
-         {layers} film layers",
+         pressures' residual {pressure_residual:.3e}, {layers} film layers",
         .progress.updates,
         .progress.change_k,
         .progress.best_change_k,
@@ -121,6 +121,10 @@ pub enum PointError {
         /// Largest scaled residual a station of the energy equation was left at in the last
         /// update, over all rows, K.
         station_residual_k: f64,
+        /// The pressures' last residual (`tehl.point.tolerance` converges them): a residual
+        /// above it with a small temperature change is the pressures' failure, not the
+        /// temperatures' (docs/tehl-point.md "Seed 3's 200 draws").
+        pressure_residual: f64,
         /// Layers across the film.
         layers: usize,
         /// Load, N.

@@ -265,6 +265,9 @@ pub struct PointSolver {
     /// Largest residual a station of the energy equation was left at in the last
     /// temperature map, over all rows, K (`Thermal::worst_station_residual_k`).
     pub(super) station_residual_k: f64,
+    /// The pressures' residual after the last temperature update's cycles (the error's
+    /// `pressure_residual`).
+    pub(super) pressure_residual: f64,
     /// Where the last temperature map changed most: column, row, layer (`TEHL_TRACE`).
     pub(super) change_at: [usize; 3],
     /// The station (column, row) of `station_residual_k` (`TEHL_TRACE`).
@@ -302,6 +305,7 @@ impl PointSolver {
             dropped_levels: 0,
             h00_best: 0.0,
             station_residual_k: 0.0,
+            pressure_residual: f64::NAN,
             change_at: [0; 3],
             station_at: [0; 2],
             finer: None,
@@ -508,6 +512,7 @@ impl PointSolver {
         }
         self.ph.thermal = true;
         self.thermal_start_cycles = self.cycles;
+        self.pressure_residual = self.mg.history.last().map_or(f64::NAN, |r| r.residual);
         self.mg.clear_window();
         let (cfg, pc) = (&self.cfg, &self.cfg.point);
         let prm = CouplingParams {
