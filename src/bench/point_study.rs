@@ -53,20 +53,17 @@ pub fn table() -> anyhow::Result<String> {
 /// Solve one study point at both R_y and on the line solver.
 fn solve_point(case: StudyCase, lub: &Lubricant, cfg: &TehlConfig) -> anyhow::Result<Point> {
     let matched = ry_for_hertz_pressure(&case, lub.e_reduced_pa);
-    let mut columns = Vec::new();
-    for ratio in [RY_OVER_RX, matched] {
-        columns.push(solve_column(&case, ratio, lub, cfg)?);
-    }
+    let columns = [
+        solve_column(&case, RY_OVER_RX, lub, cfg)?,
+        solve_column(&case, matched, lub, cfg)?,
+    ];
     let mut line = LineSolver::new(cfg);
     let l = line
         .solve(&case.contact, lub, Temperature::Thermal)
         .with_context(|| format!("{}: the line solve", case.name))?;
-    let [a, b]: [Column; 2] = columns
-        .try_into()
-        .map_err(|_| anyhow::anyhow!("two columns"))?;
     Ok(Point {
         case,
-        columns: [a, b],
+        columns,
         line_dt_flash_k: l.dt_flash_k,
         line_h_min_um: l.h_min_m * 1e6,
     })

@@ -103,7 +103,7 @@ impl CoupledFilm for PointSolver {
         // below `thermal_forcing_k` the pressures to a tolerance in proportion to the change
         // (module doc); once the temperatures have settled and only the pressures keep the
         // iteration going, a run of up to `max_cycles` cycles of their own
-        let (cycles, target) = if change < self.cfg.tolerance_t_k {
+        let (cycles, target) = if change < pc.tolerance_t_k {
             (pc.max_cycles, pc.tolerance)
         } else if forcing > 0.0 && change < forcing {
             (pc.thermal_cycles, pc.tolerance * change / forcing)
