@@ -421,6 +421,10 @@ pub struct PointConfig {
     /// The switch of the retry (as [`Self::switch_ratio`]; default 0.5: fewer nodes on the
     /// distributive relaxation; docs/tehl-point.md "Robustness").
     pub retry_switch_ratio: f64,
+    /// The factor on the coarse grids' correction of the rigid-body gap H00 in the retry's
+    /// third form, when its first two fail, 0.1–1 (default 0.6, dimensionless; 1: the
+    /// correction as in the direct solve; docs/tehl-point.md "Light loads on 257 nodes").
+    pub retry_h00_correction: f64,
     /// Relaxation factor of the rigid-body gap H00 on the load balance, per coarsest-grid
     /// sweep (default 0.05, dimensionless).
     pub load_relaxation: f64,
@@ -500,6 +504,7 @@ impl Default for PointConfig {
             relax_jacobi: 0.4,
             switch_ratio: 1.0,
             retry_switch_ratio: 0.5,
+            retry_h00_correction: 0.6,
             load_relaxation: 0.05,
             load_step: true,
             tolerance: 2.0e-5,
@@ -640,6 +645,13 @@ impl PointConfig {
             self.retry_switch_ratio,
             0.0,
             1.0e3,
+            "",
+        )?;
+        check_range(
+            "tehl.point.retry_h00_correction",
+            self.retry_h00_correction,
+            0.1,
+            1.0,
             "",
         )?;
         check_range(

@@ -241,3 +241,50 @@ fn a_domain_leaving_half_the_load_outside_is_refused() {
         .unwrap();
     assert!(f.outside_load_fraction < 0.5);
 }
+
+/// R_y/R_x 4 at M 2 on 257 nodes: the direct solve and the retry's first two forms run into a
+/// period-2 cycle of the coarse grids' correction of H00 (measured: a residual of 4e-5–1.2e-4
+/// for 150 cycles, every L 1–15; docs/tehl-point.md "Light loads on 257 nodes"); the retry's
+/// third form, that correction at `retry_h00_correction` (0.6) of its size, converges them,
+/// within the band of Nijenbanning's film the light loads' test holds 129 nodes to. With the
+/// third form's factor at 1 (the correction as in the direct solve) the same solve fails,
+/// so the form, not the shortened cycle budget, is what converges it. `max_cycles` 40 instead
+/// of 150 to keep the failing forms short (each stalls from its fifth cycle on).
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn light_loads_on_257_nodes_converge_with_the_gap_correction_damped() {
+    use gearsweep::config::{SolidsConfig, TehlConfig};
+    use gearsweep::tehl::film::closed_form::nijenbanning_h_c;
+    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
+    use gearsweep::tehl::{Lubricant, PointSolver, Temperature};
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    let mut cfg = TehlConfig::default();
+    cfg.point.nodes = 257;
+    cfg.point.max_cycles = 40;
+    let mut s = PointSolver::new(&cfg);
+    for l in [1.0, 10.0] {
+        let c = point_contact_for(2.0, l, 0.02, 4.0);
+        let f = s.solve(&c, &lub, Temperature::Isothermal).unwrap();
+        let gr = c.groups(&lub);
+        let nij = nijenbanning_h_c(2.0, l, 0.25) * c.rx_m * (2.0 * gr.u).sqrt();
+        let q = f.h_c_m / nij;
+        eprintln!(
+            "L {l}: {} cycles, retried {}, h_c {:.5e} m, {q:.3} of Nijenbanning's",
+            f.cycles, f.retried, f.h_c_m
+        );
+        assert!(f.retried, "L {l}: converged without the retry");
+        assert!(
+            (0.65..0.95).contains(&q),
+            "L {l}: h_c {q:.3} of Nijenbanning's"
+        );
+    }
+    let mut undamped = cfg.clone();
+    undamped.point.retry_h00_correction = 1.0;
+    let c = point_contact_for(2.0, 10.0, 0.02, 4.0);
+    let r = PointSolver::new(&undamped).solve(&c, &lub, Temperature::Isothermal);
+    assert!(
+        r.is_err(),
+        "converged with the correction undamped: {:?}",
+        r.map(|f| f.cycles)
+    );
+}

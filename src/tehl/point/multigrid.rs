@@ -704,6 +704,9 @@ pub(super) enum SolveForm {
     /// The retry's second form: the switch at `tehl.point.retry_switch_ratio`, the line
     /// relaxation at its default, cavitated nodes kept at zero.
     RetrySwitch,
+    /// The retry's third form: the configured smoothers, cavitated nodes kept at zero, the
+    /// coarse grids' correction of H00 at `tehl.point.retry_h00_correction` of its size.
+    RetryH00,
 }
 
 impl SolveForm {
@@ -720,6 +723,14 @@ impl SolveForm {
         match self {
             SolveForm::Retry => cfg.retry_relax_gauss_seidel,
             _ => cfg.relax_gauss_seidel,
+        }
+    }
+
+    /// The factor on the coarse grids' correction of H00.
+    fn h00_correction(self, cfg: &PointConfig) -> f64 {
+        match self {
+            SolveForm::RetryH00 => cfg.retry_h00_correction,
+            _ => 1.0,
         }
     }
 
@@ -1005,6 +1016,7 @@ impl Multigrid {
 
     /// Coarse-grid correction of level l from level l − 1 (bilinear), P ≥ 0, and H00.
     fn correct(&mut self, l: usize) {
+        let scale = self.form.h00_correction(&self.cfg);
         let (lo, hi) = self.levels.split_at_mut(l);
         let (c, f) = (&mut lo[l - 1], &mut hi[0]);
         for (d, s) in c.delta.iter_mut().zip(c.p.iter().zip(&c.p_start)) {
@@ -1017,7 +1029,7 @@ impl Multigrid {
         for (v, old) in f.p.iter_mut().zip(&f.res) {
             *v = if *old > 0.0 { v.max(0.0) } else { 0.0 };
         }
-        f.h00 += c.h00 - c.h00_start;
+        f.h00 += scale * (c.h00 - c.h00_start);
     }
 
     /// The start on level `start`: the Hertzian pressure already in its P and H00, four
