@@ -235,7 +235,8 @@ fn write_formula_and_heat_rows(out: &mut String, points: &[Point]) -> std::fmt::
         points,
         none,
         |p, c| {
-            if c.ry_over_rx == RY_OVER_RX {
+            // the first column, R_y = 10 R_x, told by its place, not its ratio
+            if std::ptr::eq(c, &p.columns[0]) {
                 format!("{:.2}, {:.3}", p.line_dt_flash_k, p.line_h_min_um)
             } else {
                 String::new()

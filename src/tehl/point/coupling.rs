@@ -144,7 +144,7 @@ impl CoupledFilm for PointSolver {
     }
 
     fn trace(&self, update: usize, change: f64, hottest: f64) {
-        let last = self.mg.history.last();
+        let last = self.mg.last_record();
         eprintln!(
             "point thermal update {update}: change {change:.3e} K, hottest {hottest:.1} K, \
              {} cycles, residual {:.3e}, relaxation factor {:.3}, largest change at node \

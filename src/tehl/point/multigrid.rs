@@ -666,6 +666,8 @@ pub(super) struct Multigrid {
     col: Column,
     pub work_units: f64,
     pub history: Vec<CycleRecord>,
+    /// The last accepted cycle's record, kept when the history is full.
+    last: Option<CycleRecord>,
     /// Cycle index: 1 for V-cycles, 2 for W-cycles.
     pub gamma: usize,
     /// The coarsest level in use for the current contact.
@@ -792,6 +794,7 @@ impl Multigrid {
             cfg: cfg.clone(),
             col: Column::new(nz),
             work_units: 0.0,
+            last: None,
             history: Vec::with_capacity(
                 HISTORY_STAGES
                     * (MAX_CYCLES_EXTENSION * cfg.max_cycles + 16 * cfg.fmg_cycles * depth)
@@ -844,6 +847,7 @@ impl Multigrid {
     pub fn reset_guards(&mut self) {
         self.work_units = 0.0;
         self.history.clear();
+        self.last = None;
         self.refused = 0;
         self.reset_relaxation();
     }
@@ -1184,8 +1188,16 @@ impl Multigrid {
         lv.h00 = lv.h00_save;
     }
 
-    /// Append `rec` to the history while it has room (it never reallocates).
+    /// The last accepted cycle's record (the history stops growing at its capacity; this
+    /// does not).
+    pub fn last_record(&self) -> Option<&CycleRecord> {
+        self.last.as_ref()
+    }
+
+    /// Append `rec` to the history while it has room (it never reallocates), and keep it as
+    /// the last record.
     fn push(&mut self, rec: CycleRecord) {
+        self.last = Some(rec);
         if self.history.len() < self.history.capacity() {
             self.history.push(rec);
         }

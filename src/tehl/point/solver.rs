@@ -535,7 +535,7 @@ impl PointSolver {
         }
         self.ph.thermal = true;
         self.thermal_start_cycles = self.cycles;
-        self.pressure_residual = self.mg.history.last().map_or(f64::NAN, |r| r.residual);
+        self.pressure_residual = self.mg.last_record().map_or(f64::NAN, |r| r.residual);
         self.mg.clear_window();
         let (cfg, pc) = (&self.cfg, &self.cfg.point);
         let prm = CouplingParams {
@@ -584,7 +584,7 @@ impl PointSolver {
             refusals: rec.refused + 1,
             nodes: rec.nodes,
             residual: rec.residual,
-            previous: self.mg.history.last().map_or(f64::NAN, |r| r.residual),
+            previous: self.mg.last_record().map_or(f64::NAN, |r| r.residual),
             relaxation: self.mg.relax_scale,
             load_n: self.contact.load_n,
         }
