@@ -449,9 +449,9 @@ impl PointSolver {
     /// After the direct solve of `c` failed numerically with `direct`: the direct solve again
     /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel` and cavitated nodes
     /// kept at zero by the distributive relaxation (`Level::jacobi_distributive`), then with the
-    /// switch at `tehl.point.retry_switch_ratio` ([`Self::retry_switch`]; kept for the
-    /// continuation), then with the coarse grids' correction of H00 damped
-    /// ([`Self::retry_h00`]), then the continuation in load. Measured (docs/tehl-point.md
+    /// switch at `tehl.point.retry_switch_ratio` ([`Self::retry_form`]; kept for the
+    /// continuation), then with the coarse grids' correction of H00 damped (the same), then
+    /// the continuation in load. Measured (docs/tehl-point.md
     /// "Robustness"): the stalls and slow divergences the guards catch are cycles whose line
     /// Gauss–Seidel factor is too large against the Jacobi one — halving both (the guards'
     /// own remedy) does not cure them, halving the line factor alone does.
@@ -468,44 +468,41 @@ impl PointSolver {
             Err(e) if continuable(&e) => {}
             Err(e) => return Err(e),
         }
-        if self.retry_switch(c, lub)? || self.retry_h00(c, lub)? {
+        if self.retry_form(SolveForm::RetrySwitch, c, lub)?
+            || self.retry_form(SolveForm::RetryH00, c, lub)?
+        {
             return Ok(());
         }
+        // the continuation takes the second form's settings, as before the third form
         self.mg.form = SolveForm::RetrySwitch;
         self.continuation(c, lub, direct)
     }
 
-    /// The retry's third form, when its first two fail numerically: the direct solve with the
-    /// coarse grids' correction of H00 at `tehl.point.retry_h00_correction` of its size
-    /// (cavitated nodes kept at zero as in the other forms). Measured (docs/tehl-point.md
-    /// "Light loads on 257 nodes"): R_y/R_x 4 at M 2 on 257 nodes, every L 1–15, ran into a
-    /// period-2 cycle from the first cycles on the finest grid — H00 moved by ±1e-3 H_ref in
-    /// turn by the corrections from the 17- and 33-node grids, the outlet's low pressures
-    /// following — and stalled at a residual of 4e-5–1.2e-4 under every form before this and
-    /// the continuation; with those corrections at 0.6–0.7 from the start it converges in
-    /// 4–5 cycles. Not the default: on 129 nodes the same factor doubles the cycles of the
-    /// light contacts (3–4 → 7–8). Whether it converged; the continuation that follows a
-    /// failure takes the second form's settings.
-    fn retry_h00(&mut self, c: &PointContact, lub: &Lubricant) -> Result<bool, PointError> {
-        self.mg.form = SolveForm::RetryH00;
-        self.set_stage(1.0);
-        match self.solve_isothermal(c, lub) {
-            Ok(()) => Ok(true),
-            Err(e) if continuable(&e) => Ok(false),
-            Err(e) => Err(e),
-        }
-    }
-
-    /// The retry's second form, when its first fails numerically: the direct solve with the
-    /// switch at `tehl.point.retry_switch_ratio` and the default line relaxation (measured,
-    /// docs/tehl-point.md "Robustness": the heavy isoviscous corner of the Moes chart, M
-    /// 1000–2000 at L 1–8 on 129 nodes, stalled under both smoothers' factors and converged
-    /// with fewer nodes on the distributive relaxation; since the retry's distributive
-    /// relaxation keeps cavitated nodes at zero, the retry's first form reaches M 2000 at L
-    /// 1–2; the second is kept for what still fails the first). Whether it converged; its
-    /// settings stay for the continuation in load.
-    fn retry_switch(&mut self, c: &PointContact, lub: &Lubricant) -> Result<bool, PointError> {
-        self.mg.form = SolveForm::RetrySwitch;
+    /// The retry's second and third forms (`form`), each when the forms before it failed
+    /// numerically: the direct solve again with that form's smoothing settings. Whether it
+    /// converged; its settings stay for what follows.
+    ///
+    /// Measured (docs/tehl-point.md "Robustness"): the second form, the switch at
+    /// `tehl.point.retry_switch_ratio` and the default line relaxation, is for the heavy
+    /// isoviscous corner of the Moes chart, M 1000–2000 at L 1–8 on 129 nodes, which stalled
+    /// under both smoothers' factors and converged with fewer nodes on the distributive
+    /// relaxation (since the retry's distributive relaxation keeps cavitated nodes at zero, the
+    /// first form reaches M 2000 at L 1–2; the second is kept for what still fails the first).
+    /// The third, the coarse grids' correction of H00 at `tehl.point.retry_h00_correction` of
+    /// its size ("Light loads on 257 nodes"), is for R_y/R_x 4 at M 2 on 257 nodes, every L
+    /// 1–15, which ran into a period-2 cycle from the first cycles on the finest grid — H00
+    /// moved by ±1e-3 H_ref in turn by the corrections from the 17- and 33-node grids, the
+    /// outlet's low pressures following — and stalled at a residual of 4e-5–1.2e-4 under every
+    /// form before it and the continuation; with those corrections at 0.6–0.7 from the start
+    /// it converges in 4–5 cycles. Not the default: on 129 nodes the same factor doubles the
+    /// cycles of the light contacts (3–4 → 7–8).
+    fn retry_form(
+        &mut self,
+        form: SolveForm,
+        c: &PointContact,
+        lub: &Lubricant,
+    ) -> Result<bool, PointError> {
+        self.mg.form = form;
         self.set_stage(1.0);
         match self.solve_isothermal(c, lub) {
             Ok(()) => Ok(true),
