@@ -494,8 +494,8 @@ impl PointSolver {
     /// moved by ±1e-3 H_ref in turn by the corrections from the 17- and 33-node grids, the
     /// outlet's low pressures following — and stalled at a residual of 4e-5–1.2e-4 under every
     /// form before it and the continuation; with those corrections at 0.6–0.7 from the start
-    /// it converges in 4–5 cycles. Not the default: on 129 nodes the same factor doubles the
-    /// cycles of the light contacts (3–4 → 7–8).
+    /// it converges in 4–5 cycles. Not the default: on 129 nodes the same factor roughly
+    /// doubles the cycles of the light elliptical contacts (mostly 3–4 → 7–8).
     fn retry_form(
         &mut self,
         form: SolveForm,
