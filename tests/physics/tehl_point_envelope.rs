@@ -248,8 +248,12 @@ fn a_domain_leaving_half_the_load_outside_is_refused() {
 /// third form, that correction at `retry_h00_correction` (0.6) of its size, converges them,
 /// within the band of Nijenbanning's film the light loads' test holds 129 nodes to. With the
 /// third form's factor at 1 (the correction as in the direct solve) the same solve fails,
-/// so the form, not the shortened cycle budget, is what converges it. `max_cycles` 40 instead
-/// of 150 to keep the failing forms short (each stalls from its fifth cycle on).
+/// so the form, not the cycle budget, is what converges it. The direct solve stops once the
+/// central film has alternated for 24 cycles at a standing residual (`point/alternation.rs`)
+/// and the retry starts with the third form: under 60 cycles in all at the default
+/// `max_cycles` (measured: 31–32; 454–455 when the third form came after the other two).
+/// `max_cycles` 40 for the failing solve, to keep its forms short (each stalls from its
+/// fifth cycle on).
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]
 fn light_loads_on_257_nodes_converge_with_the_gap_correction_damped() {
@@ -260,7 +264,6 @@ fn light_loads_on_257_nodes_converge_with_the_gap_correction_damped() {
     let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
     let mut cfg = TehlConfig::default();
     cfg.point.nodes = 257;
-    cfg.point.max_cycles = 40;
     let mut s = PointSolver::new(&cfg);
     for l in [1.0, 10.0] {
         let c = point_contact_for(2.0, l, 0.02, 4.0);
@@ -273,12 +276,14 @@ fn light_loads_on_257_nodes_converge_with_the_gap_correction_damped() {
             f.cycles, f.retried, f.h_c_m
         );
         assert!(f.retried, "L {l}: converged without the retry");
+        assert!(f.cycles < 60, "L {l}: {} cycles", f.cycles);
         assert!(
             (0.65..0.95).contains(&q),
             "L {l}: h_c {q:.3} of Nijenbanning's"
         );
     }
     let mut undamped = cfg.clone();
+    undamped.point.max_cycles = 40;
     undamped.point.retry_h00_correction = 1.0;
     let c = point_contact_for(2.0, 10.0, 0.02, 4.0);
     let r = PointSolver::new(&undamped).solve(&c, &lub, Temperature::Isothermal);

@@ -3,6 +3,7 @@
 //! its side of the shared temperature iteration (`coupling.rs`: the film's energy equation
 //! row by row), its error and its report.
 
+mod alternation;
 mod coupling;
 mod dcfft;
 mod error;

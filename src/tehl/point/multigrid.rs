@@ -741,6 +741,18 @@ impl SolveForm {
     pub fn is_retry(self) -> bool {
         self != SolveForm::Direct
     }
+
+    /// What the form changes, for the report ("" for the direct solve).
+    pub fn describe(self) -> &'static str {
+        match self {
+            SolveForm::Direct => "",
+            SolveForm::Retry => "the line relaxation at tehl.point.retry_relax_gauss_seidel",
+            SolveForm::RetrySwitch => "the switch at tehl.point.retry_switch_ratio",
+            SolveForm::RetryH00 => {
+                "the coarse grids' correction of H00 at tehl.point.retry_h00_correction"
+            }
+        }
+    }
 }
 
 /// Cycles of the start on its level (`Multigrid::coarse_start`).

@@ -137,6 +137,11 @@ pub struct PointReport {
     /// The direct solve failed and the retry (`tehl.point.retry_relax_gauss_seidel`) reached
     /// the contact, directly or through the continuation in load.
     pub retried: bool,
+    /// The retry's form that reached the contact ("" when not retried).
+    pub retried_with: &'static str,
+    /// The direct solve was stopped in a period-2 cycle of the central film and the retry
+    /// began with the coarse grids' correction of H00 damped.
+    pub direct_alternated: bool,
     /// The factor on the configured relaxation factors at the end.
     pub relaxation: f64,
     /// The convergence history: one record per cycle.
@@ -210,6 +215,8 @@ impl PointReport {
             refused_cycles: f.refused_cycles,
             dropped_levels: f.dropped_levels,
             retried: f.retried,
+            retried_with: f.retried_with,
+            direct_alternated: f.direct_alternated,
             relaxation: f.relaxation,
             history: history.to_vec(),
         }
@@ -318,11 +325,12 @@ impl fmt::Display for PointReport {
         }
         writeln!(
             f,
-            "  guards        {} refused cycles, {} coarse levels dropped from the start, relaxation factor {:.3}{}; continuation: {} load steps from {:.4} of the load",
+            "  guards        {} refused cycles, {} coarse levels dropped from the start, relaxation factor {:.3}{}{}; continuation: {} load steps from {:.4} of the load",
             self.refused_cycles,
             self.dropped_levels,
             self.relaxation,
-            if self.retried { ", retried with the retry's line relaxation" } else { "" },
+            if self.direct_alternated { "; the direct solve stopped in a period-2 cycle of the central film" } else { "" },
+            if self.retried { format!("; retried with {}", self.retried_with) } else { String::new() },
             self.continuation_steps,
             self.load_fraction
         )?;

@@ -39,6 +39,7 @@
 //! The problem is symmetric in y: the temperatures are solved on the lines y ≥ 0 and mirrored.
 //! Allocation: [`PointSolver::new`] allocates every buffer; a solve allocates nothing.
 
+use super::alternation::Alternation;
 use super::error::PointError;
 use super::extrema;
 use super::far_field;
@@ -186,6 +187,12 @@ pub struct PointSolution {
     /// The direct solve failed and the contact was reached by the retry (the line relaxation
     /// at `tehl.point.retry_relax_gauss_seidel`, directly or by the continuation after it).
     pub retried: bool,
+    /// The smoothing of the form of the retry that reached the contact ("" when the direct
+    /// solve converged; the continuation after a failed retry takes the second form's).
+    pub retried_with: &'static str,
+    /// The direct solve was stopped in a period-2 cycle of the central film
+    /// (`point/alternation.rs`), and the retry began with its third form.
+    pub direct_alternated: bool,
     /// The factor on the relaxation factors at the end (1: as configured).
     pub relaxation: f64,
     /// Domain [X_in, X_out, Y_e] in semi-axes a_x (Y ∈ [−Y_e, Y_e]).
@@ -258,6 +265,12 @@ pub struct PointSolver {
     continuation_steps: usize,
     load_fraction_start: f64,
     dropped_levels: usize,
+    /// The central films and residuals of the direct solve's cycles, while it runs
+    /// ([`Self::converge_direct`]).
+    alternation: Option<Alternation>,
+    /// The direct solve was stopped in a period-2 cycle (`alternation.rs`): the retry starts
+    /// with its third form.
+    alternated: bool,
     /// The finest pressures and physics of the last continuation stage (the warm start).
     p_warm: Vec<f64>,
     ph_warm: Physics,
@@ -303,6 +316,8 @@ impl PointSolver {
             continuation_steps: 0,
             load_fraction_start: 1.0,
             dropped_levels: 0,
+            alternation: None,
+            alternated: false,
             h00_best: 0.0,
             station_residual_k: 0.0,
             pressure_residual: f64::NAN,
@@ -412,6 +427,7 @@ impl PointSolver {
         self.continuation_steps = 0;
         self.load_fraction_start = 1.0;
         self.dropped_levels = 0;
+        self.alternated = false;
         self.mg.form = SolveForm::Direct;
         self.set_stage(1.0);
         match self.solve_isothermal(c, lub) {
@@ -461,21 +477,27 @@ impl PointSolver {
         lub: &Lubricant,
         direct: PointError,
     ) -> Result<(), PointError> {
-        self.mg.form = SolveForm::Retry;
-        self.set_stage(1.0);
-        match self.solve_isothermal(c, lub) {
-            Ok(()) => return Ok(()),
-            Err(e) if continuable(&e) => {}
-            Err(e) => return Err(e),
-        }
-        if self.retry_form(SolveForm::RetrySwitch, c, lub)?
-            || self.retry_form(SolveForm::RetryH00, c, lub)?
-        {
-            return Ok(());
+        let forms = if self.alternated {
+            // the direct solve stopped in the period-2 cycle: the form that cures it first
+            [
+                SolveForm::RetryH00,
+                SolveForm::Retry,
+                SolveForm::RetrySwitch,
+            ]
+        } else {
+            [
+                SolveForm::Retry,
+                SolveForm::RetrySwitch,
+                SolveForm::RetryH00,
+            ]
+        };
+        for form in forms {
+            if self.retry_form(form, c, lub)? {
+                return Ok(());
+            }
         }
         // the continuation takes the second form's settings, as before the third form
-        self.mg.form = SolveForm::RetrySwitch;
-        self.continuation(c, lub, direct)
+        self.continuation(c, lub, SolveForm::RetrySwitch, direct)
     }
 
     /// The retry's second and third forms (`form`), each when the forms before it failed
@@ -516,7 +538,11 @@ impl PointSolver {
         self.prepare(c, lub)?;
         self.mg.reset_relaxation();
         self.start(lub)?;
-        self.converge(lub, (0, self.cfg.point.max_cycles), 0.0)?;
+        if self.mg.form == SolveForm::Direct {
+            self.converge_direct(lub)?;
+        } else {
+            self.converge(lub, (0, self.cfg.point.max_cycles), 0.0)?;
+        }
         Ok(())
     }
 
@@ -697,6 +723,17 @@ impl PointSolver {
         self.converge_to(lub, range, dt, self.cfg.point.tolerance)
     }
 
+    /// [`Self::converge`] for the direct solve: stopped, with [`Self::alternated`] set, once
+    /// the central film has alternated for [`ALTERNATION_CYCLES`](super::alternation::ALTERNATION_CYCLES) cycles at a standing
+    /// residual (`alternation.rs`; no cycle of the direct solve converges from there, and the
+    /// retry starts with the form that cures it).
+    fn converge_direct(&mut self, lub: &Lubricant) -> Result<CycleRecord, PointError> {
+        self.alternation = Some(Alternation::default());
+        let out = self.converge(lub, (0, self.cfg.point.max_cycles), 0.0);
+        self.alternation = None;
+        out
+    }
+
     /// [`Self::converge`] to the mean residual `tolerance` (with the load residual to
     /// `tolerance_load`): the pressures after a temperature update, to the forced tolerance
     /// of `coupling.rs`.
@@ -733,6 +770,13 @@ impl PointSolver {
                 Err(r) => return Err(self.refused(&r)),
             };
             self.cycles += 1;
+            if let Some(a) = self.alternation.as_mut() {
+                a.record(rec.h_c_over_ref, rec.residual);
+                if a.formed() {
+                    self.alternated = true;
+                    break;
+                }
+            }
         }
         if done_at(self, &rec) {
             Ok(rec)
@@ -741,16 +785,19 @@ impl PointSolver {
         }
     }
 
-    /// The continuation in load for `c`, whose direct solve failed with `direct`: the
-    /// lightest of F/2, F/4 … F/64 that converges directly, then steps up to F, each stage
-    /// warm-started from the last (`warm_stage`), a failed step retried with its ratio's
-    /// square root. Leaves the isothermal solution of `c` converged.
+    /// The continuation in load for `c`, whose direct solve failed with `direct`, every solve
+    /// with the smoothing settings of `form`: the lightest of F/2, F/4 … F/64 that converges
+    /// directly, then steps up to F, each stage warm-started from the last (`warm_stage`), a
+    /// failed step retried with its ratio's square root. Leaves the isothermal solution of
+    /// `c` converged, the settings of `form` in place.
     fn continuation(
         &mut self,
         c: &PointContact,
         lub: &Lubricant,
+        form: SolveForm,
         direct: PointError,
     ) -> Result<(), PointError> {
+        self.mg.form = form;
         let mut frac = 1.0;
         loop {
             frac *= 0.5;
@@ -1061,6 +1108,8 @@ impl PointSolver {
             refused_cycles: self.mg.refused,
             dropped_levels: self.dropped_levels,
             retried: self.mg.form.is_retry(),
+            retried_with: self.mg.form.describe(),
+            direct_alternated: self.alternated,
             relaxation: self.mg.relax_scale,
             domain_semi_axes: [ph.x0, ph.x0 + ph.lx, -ph.y0],
             outside_load_fraction: ph.outside,
