@@ -425,6 +425,10 @@ pub struct PointConfig {
     /// third form, when its first two fail, 0.1–1 (default 0.6, dimensionless; 1: the
     /// correction as in the direct solve; docs/tehl-point.md "Light loads on 257 nodes").
     pub retry_h00_correction: f64,
+    /// Relaxation sweeps after the coarse-grid correction in the retry's fourth form, tried
+    /// when the other three fail and before the continuation in load (default 2, one more
+    /// than [`Self::post_sweeps`]; docs/tehl-point.md "A fourth form: one more sweep").
+    pub retry_post_sweeps: usize,
     /// Relaxation factor of the rigid-body gap H00 on the load balance, per coarsest-grid
     /// sweep (default 0.05, dimensionless).
     pub load_relaxation: f64,
@@ -505,6 +509,7 @@ impl Default for PointConfig {
             switch_ratio: 1.0,
             retry_switch_ratio: 0.5,
             retry_h00_correction: 0.6,
+            retry_post_sweeps: 2,
             load_relaxation: 0.05,
             load_step: true,
             tolerance: 2.0e-5,
@@ -604,6 +609,12 @@ impl PointConfig {
             ("tehl.point.max_cycles", self.max_cycles, 0, 10_000),
             ("tehl.point.pre_sweeps", self.pre_sweeps, 1, 20),
             ("tehl.point.post_sweeps", self.post_sweeps, 0, 20),
+            (
+                "tehl.point.retry_post_sweeps",
+                self.retry_post_sweeps,
+                0,
+                20,
+            ),
             ("tehl.point.coarsest_sweeps", self.coarsest_sweeps, 1, 1000),
             ("tehl.point.thermal_cycles", self.thermal_cycles, 1, 100),
             ("tehl.point.anderson_depth", self.anderson_depth, 0, 20),

@@ -709,6 +709,9 @@ pub(super) enum SolveForm {
     /// The retry's third form: the configured smoothers, cavitated nodes kept at zero, the
     /// coarse grids' correction of H00 at `tehl.point.retry_h00_correction` of its size.
     RetryH00,
+    /// The retry's fourth form: the configured smoothers, cavitated nodes kept at zero,
+    /// `tehl.point.retry_post_sweeps` sweeps after the coarse-grid correction.
+    RetrySweeps,
 }
 
 impl SolveForm {
@@ -736,6 +739,14 @@ impl SolveForm {
         }
     }
 
+    /// Relaxation sweeps after the coarse-grid correction.
+    fn post_sweeps(self, cfg: &PointConfig) -> usize {
+        match self {
+            SolveForm::RetrySweeps => cfg.retry_post_sweeps,
+            _ => cfg.post_sweeps,
+        }
+    }
+
     /// Whether this is a form of the retry (its distributive relaxation keeps cavitated
     /// nodes at zero).
     pub fn is_retry(self) -> bool {
@@ -751,6 +762,7 @@ impl SolveForm {
             SolveForm::RetryH00 => {
                 "the coarse grids' correction of H00 at tehl.point.retry_h00_correction"
             }
+            SolveForm::RetrySweeps => "tehl.point.retry_post_sweeps sweeps after the correction",
         }
     }
 }
@@ -983,7 +995,7 @@ impl Multigrid {
             self.v_cycle(l - 1, lub, ph);
         }
         self.correct(l);
-        for _ in 0..self.cfg.post_sweeps {
+        for _ in 0..self.form.post_sweeps(&self.cfg) {
             self.relax(l, lub, ph);
         }
     }

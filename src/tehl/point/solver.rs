@@ -466,7 +466,9 @@ impl PointSolver {
     /// with the line relaxation at `tehl.point.retry_relax_gauss_seidel` and cavitated nodes
     /// kept at zero by the distributive relaxation (`Level::jacobi_distributive`), then with the
     /// switch at `tehl.point.retry_switch_ratio` ([`Self::retry_form`]; kept for the
-    /// continuation), then with the coarse grids' correction of H00 damped (the same), then
+    /// continuation), then with the coarse grids' correction of H00 damped (the same; first
+    /// when the direct solve stopped in a period-2 cycle, `alternation.rs`), then with
+    /// `tehl.point.retry_post_sweeps` sweeps after the coarse-grid correction (the same), then
     /// the continuation in load. Measured (docs/tehl-point.md
     /// "Robustness"): the stalls and slow divergences the guards catch are cycles whose line
     /// Gauss–Seidel factor is too large against the Jacobi one — halving both (the guards'
@@ -483,12 +485,14 @@ impl PointSolver {
                 SolveForm::RetryH00,
                 SolveForm::Retry,
                 SolveForm::RetrySwitch,
+                SolveForm::RetrySweeps,
             ]
         } else {
             [
                 SolveForm::Retry,
                 SolveForm::RetrySwitch,
                 SolveForm::RetryH00,
+                SolveForm::RetrySweeps,
             ]
         };
         for form in forms {
@@ -496,7 +500,8 @@ impl PointSolver {
                 return Ok(());
             }
         }
-        // the continuation takes the second form's settings, as before the third form
+        // the continuation takes the second form's settings, as before the third and fourth
+        // forms
         self.continuation(c, lub, SolveForm::RetrySwitch, direct)
     }
 
@@ -517,7 +522,11 @@ impl PointSolver {
     /// outlet's low pressures following — and stalled at a residual of 4e-5–1.2e-4 under every
     /// form before it and the continuation; with those corrections at 0.6–0.7 from the start
     /// it converges in 4–5 cycles. Not the default: on 129 nodes the same factor roughly
-    /// doubles the cycles of the light elliptical contacts (mostly 3–4 → 7–8).
+    /// doubles the cycles of the light elliptical contacts (mostly 3–4 → 7–8). The fourth,
+    /// `tehl.point.retry_post_sweeps` (2) sweeps after the coarse-grid correction instead of
+    /// `post_sweeps` (1), is for the circle at M 200, L 25 on 257 nodes (u_e 19.6 m/s), whose
+    /// cycles every other form had refused ("A fourth form: one more sweep"); it converges the
+    /// cell in 126 cycles in all. Not the default: a third more work per cycle everywhere.
     fn retry_form(
         &mut self,
         form: SolveForm,
