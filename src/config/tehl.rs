@@ -426,8 +426,8 @@ pub struct PointConfig {
     /// correction as in the direct solve; docs/tehl-point.md "Light loads on 257 nodes").
     pub retry_h00_correction: f64,
     /// Relaxation sweeps after the coarse-grid correction in the retry's fourth form, tried
-    /// when the other three fail and before the continuation in load (default 2, one more
-    /// than [`Self::post_sweeps`]; docs/tehl-point.md "A fourth form: one more sweep").
+    /// when the other three fail and before the continuation in load (default 3, two more
+    /// than [`Self::post_sweeps`]; docs/tehl-point.md "A fourth form: more sweeps").
     pub retry_post_sweeps: usize,
     /// Relaxation factor of the rigid-body gap H00 on the load balance, per coarsest-grid
     /// sweep (default 0.05, dimensionless).
@@ -509,7 +509,7 @@ impl Default for PointConfig {
             switch_ratio: 1.0,
             retry_switch_ratio: 0.5,
             retry_h00_correction: 0.6,
-            retry_post_sweeps: 2,
+            retry_post_sweeps: 3,
             load_relaxation: 0.05,
             load_step: true,
             tolerance: 2.0e-5,

@@ -297,15 +297,15 @@ fn light_loads_on_257_nodes_converge_with_the_gap_correction_damped() {
 /// The circle at M 200, L 25 on 257 nodes (F 2425 N, u_e 19.6 m/s, 2.42 GPa): the direct
 /// solve's cycles were refused (measured: the residual 3e-3 at cycle 46, then 1.4e-2 and a
 /// cycle to 2e2 refused twice) and so were those of the retry's first three forms; the
-/// continuation in load reached no more than half the load. One more sweep after the
-/// coarse-grid correction (the retry's fourth form, `retry_post_sweeps` 2) converges it
-/// (measured: 126 cycles in all, h_c 3.43060 μm; the direct solve with `post_sweeps` 2 alone
-/// 16 cycles, 3.43024 μm). Held: it converges through the retry's fourth form, within the
+/// continuation in load reached no more than half the load. More sweeps after the
+/// coarse-grid correction (the retry's fourth form, `retry_post_sweeps` 3) converge it
+/// (measured: 120 cycles in all, h_c 3.43056 μm; with 2, 126 cycles, 3.43060 μm; the direct
+/// solve with `post_sweeps` 2 alone 16 cycles, 3.43024 μm). Held: it converges through the retry's fourth form, within the
 /// 0.65–0.95 band of Nijenbanning's film the coarse chart's and the light loads' tests hold,
 /// and with the fourth form's sweeps at the direct solve's 1 it fails.
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]
-fn a_fast_heavy_circle_on_257_nodes_converges_with_one_more_sweep() {
+fn a_fast_heavy_circle_on_257_nodes_converges_with_more_sweeps() {
     use gearsweep::config::{SolidsConfig, TehlConfig};
     use gearsweep::tehl::film::closed_form::nijenbanning_h_c;
     use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
@@ -336,4 +336,25 @@ fn a_fast_heavy_circle_on_257_nodes_converges_with_one_more_sweep() {
     assert!(PointSolver::new(&one)
         .solve(&c, &lub, Temperature::Isothermal)
         .is_err());
+    // R_y/R_x 8 at M 2000, L 12: stalled under the other forms, and the continuation reached
+    // 0.917 of the load; converges through the fourth form (measured: 674 cycles in all, h_c
+    // 0.53034 μm, where the direct solve with `pre_sweeps` 3 and `post_sweeps` 2 gives
+    // 0.53037 μm in 43 cycles; with `retry_post_sweeps` 2 it still failed)
+    let c = point_contact_for(2000.0, 12.0, 0.02, 8.0);
+    let f = PointSolver::new(&cfg)
+        .solve(&c, &lub, Temperature::Isothermal)
+        .unwrap();
+    let gr = c.groups(&lub);
+    let nij = nijenbanning_h_c(2000.0, 12.0, 0.125) * c.rx_m * (2.0 * gr.u).sqrt();
+    let q = f.h_c_m / nij;
+    eprintln!(
+        "M 2000 L 12, R_y/R_x 8: {} cycles, retried with {:?}, h_c {:.5e} m, {q:.3} of Nijenbanning's",
+        f.cycles, f.retried_with, f.h_c_m
+    );
+    assert!(
+        f.retried_with.contains("retry_post_sweeps"),
+        "{}",
+        f.retried_with
+    );
+    assert!((0.65..0.95).contains(&q), "h_c {q:.3} of Nijenbanning's");
 }

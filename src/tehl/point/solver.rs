@@ -523,10 +523,11 @@ impl PointSolver {
     /// form before it and the continuation; with those corrections at 0.6–0.7 from the start
     /// it converges in 4–5 cycles. Not the default: on 129 nodes the same factor roughly
     /// doubles the cycles of the light elliptical contacts (mostly 3–4 → 7–8). The fourth,
-    /// `tehl.point.retry_post_sweeps` (2) sweeps after the coarse-grid correction instead of
-    /// `post_sweeps` (1), is for the circle at M 200, L 25 on 257 nodes (u_e 19.6 m/s), whose
-    /// cycles every other form had refused ("A fourth form: one more sweep"); it converges the
-    /// cell in 126 cycles in all. Not the default: a third more work per cycle everywhere.
+    /// `tehl.point.retry_post_sweeps` (3) sweeps after the coarse-grid correction instead of
+    /// `post_sweeps` (1), is for two cells on 257 nodes that every other form and the
+    /// continuation failed ("A fourth form: more sweeps"): the circle at M 200, L 25 (u_e 19.6
+    /// m/s), whose cycles were refused, and R_y/R_x 8 at M 2000, L 12, which stalled. Not the
+    /// default: two thirds more relaxation sweeps in every cycle of every solve.
     fn retry_form(
         &mut self,
         form: SolveForm,
