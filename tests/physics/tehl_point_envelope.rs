@@ -242,6 +242,31 @@ fn a_domain_leaving_half_the_load_outside_is_refused() {
     assert!(f.outside_load_fraction < 0.5);
 }
 
+/// The isothermal solve of the Moes cell (M, L) at R_y/R_x `ratio` with the Barus oil on
+/// 257 nodes (`cfg` otherwise), and its central film over Nijenbanning's.
+fn on_257_nodes(
+    cfg: &gearsweep::config::TehlConfig,
+    m: f64,
+    l: f64,
+    ratio: f64,
+) -> (
+    Result<gearsweep::tehl::PointSolution, gearsweep::tehl::PointError>,
+    f64,
+) {
+    use gearsweep::config::SolidsConfig;
+    use gearsweep::tehl::film::closed_form::nijenbanning_h_c;
+    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
+    use gearsweep::tehl::{Lubricant, PointSolver, Temperature};
+    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
+    let mut cfg = cfg.clone();
+    cfg.point.nodes = 257;
+    let c = point_contact_for(m, l, 0.02, ratio);
+    let r = PointSolver::new(&cfg).solve(&c, &lub, Temperature::Isothermal);
+    let nij = nijenbanning_h_c(m, l, 1.0 / ratio) * c.rx_m * (2.0 * c.groups(&lub).u).sqrt();
+    let q = r.as_ref().map_or(f64::NAN, |f| f.h_c_m / nij);
+    (r, q)
+}
+
 /// R_y/R_x 4 at M 2 on 257 nodes: the direct solve and the retry's first two forms run into a
 /// period-2 cycle of the coarse grids' correction of H00 (measured: a residual of 4e-5–1.2e-4
 /// for 150 cycles, every L 1–15; docs/tehl-point.md "Light loads on 257 nodes"); the retry's
@@ -257,36 +282,29 @@ fn a_domain_leaving_half_the_load_outside_is_refused() {
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]
 fn light_loads_on_257_nodes_converge_with_the_gap_correction_damped() {
-    use gearsweep::config::{SolidsConfig, TehlConfig};
-    use gearsweep::tehl::film::closed_form::nijenbanning_h_c;
-    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
-    use gearsweep::tehl::{Lubricant, PointSolver, Temperature};
-    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
-    let mut cfg = TehlConfig::default();
-    cfg.point.nodes = 257;
-    let mut s = PointSolver::new(&cfg);
+    let cfg = gearsweep::config::TehlConfig::default();
     for l in [1.0, 10.0] {
-        let c = point_contact_for(2.0, l, 0.02, 4.0);
-        let f = s.solve(&c, &lub, Temperature::Isothermal).unwrap();
-        let gr = c.groups(&lub);
-        let nij = nijenbanning_h_c(2.0, l, 0.25) * c.rx_m * (2.0 * gr.u).sqrt();
-        let q = f.h_c_m / nij;
+        let (r, q) = on_257_nodes(&cfg, 2.0, l, 4.0);
+        let f = r.unwrap();
         eprintln!(
-            "L {l}: {} cycles, retried {}, h_c {:.5e} m, {q:.3} of Nijenbanning's",
-            f.cycles, f.retried, f.h_c_m
+            "L {l}: {} cycles, retried with {:?}, h_c {:.5e} m, {q:.3} of Nijenbanning's",
+            f.cycles, f.retried_with, f.h_c_m
         );
-        assert!(f.retried, "L {l}: converged without the retry");
+        assert!(f.retried && f.direct_alternated, "L {l}: {f:?}");
         assert!(f.cycles < 60, "L {l}: {} cycles", f.cycles);
         assert!(
             (0.65..0.95).contains(&q),
             "L {l}: h_c {q:.3} of Nijenbanning's"
         );
     }
+    // the fourth form (more sweeps) converges this cell too (measured, `max_cycles` 40: 149
+    // cycles in all, h_c 6.25666 μm against the third form's 6.25096); at the direct solve's
+    // sweeps it is left out, and the cell fails
     let mut undamped = cfg.clone();
     undamped.point.max_cycles = 40;
     undamped.point.retry_h00_correction = 1.0;
-    let c = point_contact_for(2.0, 10.0, 0.02, 4.0);
-    let r = PointSolver::new(&undamped).solve(&c, &lub, Temperature::Isothermal);
+    undamped.point.retry_post_sweeps = undamped.point.post_sweeps;
+    let (r, _) = on_257_nodes(&undamped, 2.0, 10.0, 4.0);
     assert!(
         r.is_err(),
         "converged with the correction undamped: {:?}",
@@ -294,67 +312,46 @@ fn light_loads_on_257_nodes_converge_with_the_gap_correction_damped() {
     );
 }
 
-/// The circle at M 200, L 25 on 257 nodes (F 2425 N, u_e 19.6 m/s, 2.42 GPa): the direct
-/// solve's cycles were refused (measured: the residual 3e-3 at cycle 46, then 1.4e-2 and a
-/// cycle to 2e2 refused twice) and so were those of the retry's first three forms; the
-/// continuation in load reached no more than half the load. More sweeps after the
-/// coarse-grid correction (the retry's fourth form, `retry_post_sweeps` 3) converge it
-/// (measured: 120 cycles in all, h_c 3.43056 μm; with 2, 126 cycles, 3.43060 μm; the direct
-/// solve with `post_sweeps` 2 alone 16 cycles, 3.43024 μm). Held: it converges through the retry's fourth form, within the
-/// 0.65–0.95 band of Nijenbanning's film the coarse chart's and the light loads' tests hold,
-/// and with the fourth form's sweeps at the direct solve's 1 it fails.
+/// Two cells on 257 nodes that every form before the fourth and the continuation failed
+/// (docs/tehl-point.md "A fourth form: more sweeps"):
+/// - the circle at M 200, L 25 (F 2425 N, u_e 19.6 m/s, 2.42 GPa): the direct solve's cycles
+///   were refused (measured: the residual 3e-3 at cycle 46, then 1.4e-2 and a cycle to 2e2
+///   refused twice), so were those of the retry's first three forms, and the continuation
+///   reached no more than half the load;
+/// - R_y/R_x 8 at M 2000, L 12: stalled under the other forms, the continuation reaching
+///   0.917 of the load.
+///
+/// More sweeps after the coarse-grid correction (the retry's fourth form, `retry_post_sweeps`
+/// 3) converge both (measured: 120 cycles in all, h_c 3.43056 μm, and 674 cycles, 0.53034 μm;
+/// the direct solve with `post_sweeps` 2 alone gives the circle 3.43024 μm in 16 cycles, with
+/// `pre_sweeps` 3 and `post_sweeps` 2 the ellipse 0.53037 μm in 43). Held: both converge
+/// through the fourth form (the circle with no continuation step), within the 0.65–0.95 band
+/// of Nijenbanning's film the coarse chart's and the light loads' tests hold, and the circle
+/// fails with the fourth form's sweeps at the direct solve's 1.
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]
 fn a_fast_heavy_circle_on_257_nodes_converges_with_more_sweeps() {
-    use gearsweep::config::{SolidsConfig, TehlConfig};
-    use gearsweep::tehl::film::closed_form::nijenbanning_h_c;
-    use gearsweep::tehl::reference::{barus_lubricant, point_contact_for};
-    use gearsweep::tehl::{Lubricant, PointSolver, Temperature};
-    let lub = Lubricant::new(&barus_lubricant(true), &SolidsConfig::default());
-    let mut cfg = TehlConfig::default();
-    cfg.point.nodes = 257;
-    let c = point_contact_for(200.0, 25.0, 0.02, 1.0);
-    let f = PointSolver::new(&cfg)
-        .solve(&c, &lub, Temperature::Isothermal)
-        .unwrap();
-    let gr = c.groups(&lub);
-    let nij = nijenbanning_h_c(200.0, 25.0, 1.0) * c.rx_m * (2.0 * gr.u).sqrt();
-    let q = f.h_c_m / nij;
-    eprintln!(
-        "{} cycles, retried with {:?}, h_c {:.5e} m, {q:.3} of Nijenbanning's",
-        f.cycles, f.retried_with, f.h_c_m
-    );
-    assert!(f.retried && f.continuation_steps == 0, "{f:?}");
-    assert!(
-        f.retried_with.contains("retry_post_sweeps"),
-        "{}",
-        f.retried_with
-    );
-    assert!((0.65..0.95).contains(&q), "h_c {q:.3} of Nijenbanning's");
+    let cfg = gearsweep::config::TehlConfig::default();
+    for (m, l, ratio) in [(200.0, 25.0, 1.0), (2000.0, 12.0, 8.0)] {
+        let (r, q) = on_257_nodes(&cfg, m, l, ratio);
+        let f = r.unwrap();
+        eprintln!(
+            "M {m} L {l} R_y/R_x {ratio}: {} cycles, retried with {:?}, h_c {:.5e} m, {q:.3} of \
+             Nijenbanning's",
+            f.cycles, f.retried_with, f.h_c_m
+        );
+        assert!(
+            f.retried_with.contains("retry_post_sweeps"),
+            "M {m} L {l}: {}",
+            f.retried_with
+        );
+        assert!(m > 1000.0 || f.continuation_steps == 0, "{f:?}");
+        assert!(
+            (0.65..0.95).contains(&q),
+            "M {m} L {l}: h_c {q:.3} of Nijenbanning's"
+        );
+    }
     let mut one = cfg.clone();
     one.point.retry_post_sweeps = 1;
-    assert!(PointSolver::new(&one)
-        .solve(&c, &lub, Temperature::Isothermal)
-        .is_err());
-    // R_y/R_x 8 at M 2000, L 12: stalled under the other forms, and the continuation reached
-    // 0.917 of the load; converges through the fourth form (measured: 674 cycles in all, h_c
-    // 0.53034 μm, where the direct solve with `pre_sweeps` 3 and `post_sweeps` 2 gives
-    // 0.53037 μm in 43 cycles; with `retry_post_sweeps` 2 it still failed)
-    let c = point_contact_for(2000.0, 12.0, 0.02, 8.0);
-    let f = PointSolver::new(&cfg)
-        .solve(&c, &lub, Temperature::Isothermal)
-        .unwrap();
-    let gr = c.groups(&lub);
-    let nij = nijenbanning_h_c(2000.0, 12.0, 0.125) * c.rx_m * (2.0 * gr.u).sqrt();
-    let q = f.h_c_m / nij;
-    eprintln!(
-        "M 2000 L 12, R_y/R_x 8: {} cycles, retried with {:?}, h_c {:.5e} m, {q:.3} of Nijenbanning's",
-        f.cycles, f.retried_with, f.h_c_m
-    );
-    assert!(
-        f.retried_with.contains("retry_post_sweeps"),
-        "{}",
-        f.retried_with
-    );
-    assert!((0.65..0.95).contains(&q), "h_c {q:.3} of Nijenbanning's");
+    assert!(on_257_nodes(&one, 200.0, 25.0, 1.0).0.is_err());
 }
