@@ -114,14 +114,16 @@ mod tests {
         // alternating below the smallest swing: settled
         let settled = feed((0..40).map(|k| (0.77 + 1e-6 * (k % 2) as f64, 5e-4)));
         assert!(!settled.formed());
-        // one move of the same sign breaks the window
-        let broken = feed((0..40).map(|k| {
-            let k = if k == 30 { 29 } else { k };
-            (
-                0.77 + 1e-3 * (k % 2) as f64 + 1e-4 * (k == 30) as u8 as f64,
-                5e-4,
-            )
-        }));
+        // one move of the same sign breaks the window: 0.770 → 0.771 → 0.7715 at cycle 30
+        // (+1e-3, then +5e-4), alternating by 1e-3 before and after
+        let film = |k: usize| match k {
+            30 => 0.7715,
+            _ => 0.77 + 1e-3 * (k % 2) as f64,
+        };
+        let broken = feed((0..40).map(|k| (film(k), 5e-4)));
         assert!(!broken.formed());
+        // the same sequence alternates again once the move has left the window
+        let healed = feed((0..30 + ALTERNATION_CYCLES + 2).map(|k| (film(k), 5e-4)));
+        assert!(healed.formed());
     }
 }
