@@ -1,7 +1,8 @@
 //! The period-2 cycle of a direct solve (docs/tehl-point.md "Light loads on 257 nodes"):
 //! the central film alternating from cycle to cycle while the residual stands, which the
-//! retry's third form (the coarse grids' correction of H00 damped) cures and the other forms
-//! do not. Told from the cycles' records as they come, so the direct solve can stop as soon
+//! retry's third form (the coarse grids' correction of H00 damped) cures in a few cycles and
+//! its first two forms do not (the fourth, more sweeps, does too, more slowly: 149 cycles in
+//! all at `max_cycles` 40 with the third form left undamped, measured on M 2, L 10). Told from the cycles' records as they come, so the direct solve can stop as soon
 //! as the cycle has formed and the retry can start with the form that cures it.
 //!
 //! Measured on R_y/R_x 4, M 2, L 10, 257 nodes: the central film alternated between 0.76879

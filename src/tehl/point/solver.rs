@@ -265,9 +265,6 @@ pub struct PointSolver {
     continuation_steps: usize,
     load_fraction_start: f64,
     dropped_levels: usize,
-    /// The central films and residuals of the direct solve's cycles, while it runs
-    /// ([`Self::converge_direct`]).
-    alternation: Option<Alternation>,
     /// The direct solve was stopped in a period-2 cycle (`alternation.rs`): the retry starts
     /// with its third form.
     alternated: bool,
@@ -316,7 +313,6 @@ impl PointSolver {
             continuation_steps: 0,
             load_fraction_start: 1.0,
             dropped_levels: 0,
-            alternation: None,
             alternated: false,
             h00_best: 0.0,
             station_residual_k: 0.0,
@@ -734,13 +730,16 @@ impl PointSolver {
     }
 
     /// [`Self::converge`] for the direct solve: stopped, with [`Self::alternated`] set, once
-    /// the central film has alternated for [`ALTERNATION_CYCLES`](super::alternation::ALTERNATION_CYCLES) cycles at a standing
+    /// the central film has alternated for
+    /// [`ALTERNATION_CYCLES`](super::alternation::ALTERNATION_CYCLES) cycles at a standing
     /// residual (`alternation.rs`; no cycle of the direct solve converges from there, and the
     /// retry starts with the form that cures it).
     fn converge_direct(&mut self, lub: &Lubricant) -> Result<CycleRecord, PointError> {
-        self.alternation = Some(Alternation::default());
-        let out = self.converge(lub, (0, self.cfg.point.max_cycles), 0.0);
-        self.alternation = None;
+        let mut watch = Alternation::default();
+        let range = (0, self.cfg.point.max_cycles);
+        let tolerance = self.cfg.point.tolerance;
+        let out = self.converge_watched(lub, range, 0.0, tolerance, Some(&mut watch));
+        self.alternated = watch.formed();
         out
     }
 
@@ -750,9 +749,22 @@ impl PointSolver {
     pub(super) fn converge_to(
         &mut self,
         lub: &Lubricant,
+        range: (usize, usize),
+        dt: f64,
+        tolerance: f64,
+    ) -> Result<CycleRecord, PointError> {
+        self.converge_watched(lub, range, dt, tolerance, None)
+    }
+
+    /// [`Self::converge_to`], stopped once `watch` (given every accepted cycle's central film
+    /// and residual) tells a period-2 cycle (`alternation.rs`).
+    fn converge_watched(
+        &mut self,
+        lub: &Lubricant,
         (min, max): (usize, usize),
         dt: f64,
         tolerance: f64,
+        mut watch: Option<&mut Alternation>,
     ) -> Result<CycleRecord, PointError> {
         let done_at = |s: &Self, rec: &CycleRecord| rec.residual < tolerance && s.is_converged(rec);
         let top = self.mg.levels.len() - 1;
@@ -780,10 +792,9 @@ impl PointSolver {
                 Err(r) => return Err(self.refused(&r)),
             };
             self.cycles += 1;
-            if let Some(a) = self.alternation.as_mut() {
+            if let Some(a) = watch.as_deref_mut() {
                 a.record(rec.h_c_over_ref, rec.residual);
                 if a.formed() {
-                    self.alternated = true;
                     break;
                 }
             }
