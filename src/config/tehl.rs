@@ -421,6 +421,14 @@ pub struct PointConfig {
     /// The switch of the retry (as [`Self::switch_ratio`]; default 0.5: fewer nodes on the
     /// distributive relaxation; docs/tehl-point.md "Robustness").
     pub retry_switch_ratio: f64,
+    /// The switch during the temperature iteration (as [`Self::switch_ratio`], the smaller of
+    /// it and the form's taking effect; default 0.3: more nodes on the line relaxation). In
+    /// the hot, fast films of the thermal iteration the distributive relaxation of the Hertz
+    /// zone left a residual that travelled downstream by a tenth of a column per cycle and
+    /// fell 0.99 per cycle, and the temperatures followed it; with 0.3 it falls about 0.93
+    /// per cycle, with 0.1 about 0.8, but 0.1 from the first update on lets a change of
+    /// 300 K blow the pressures up (docs/tehl-point.md "The thermal switch").
+    pub thermal_switch_ratio: f64,
     /// The factor on the coarse grids' correction of the rigid-body gap H00 in the retry's
     /// third form, when its first two fail, 0.1–1 (default 0.6, dimensionless; 1: the
     /// correction as in the direct solve; docs/tehl-point.md "Light loads on 257 nodes").
@@ -508,6 +516,7 @@ impl Default for PointConfig {
             relax_jacobi: 0.4,
             switch_ratio: 1.0,
             retry_switch_ratio: 0.5,
+            thermal_switch_ratio: 0.3,
             retry_h00_correction: 0.6,
             retry_post_sweeps: 3,
             load_relaxation: 0.05,
@@ -654,6 +663,13 @@ impl PointConfig {
         check_range(
             "tehl.point.retry_switch_ratio",
             self.retry_switch_ratio,
+            0.0,
+            1.0e3,
+            "",
+        )?;
+        check_range(
+            "tehl.point.thermal_switch_ratio",
+            self.thermal_switch_ratio,
             0.0,
             1.0e3,
             "",

@@ -463,3 +463,42 @@ fn held_pressures_and_swinging_changes_reach_the_film() {
     assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
     converged_on_the_finer_film(&mut s, &draws[135]);
 }
+
+/// Seed 3's draws 147 (F 2223.5 N, R_x 9.07 mm, R_y/R_x 5.29, u_e 18.71 m/s, SRR 0.87,
+/// 2.46 GPa) and 165 (F 1550.9 N, R_x 7.76 mm, R_y/R_x 7.03, u_e 12.12 m/s, SRR 0.47,
+/// 2.25 GPa): with the switch at `switch_ratio` (1.0) in the temperature iteration the
+/// distributive relaxation's residual fell 0.99 per cycle, the temperatures followed it, and
+/// both ran out of updates (0.15 K and 0.018 K, the tolerance 0.01 K); at
+/// `thermal_switch_ratio` (0.3) both converge, each film thinner than its isothermal one
+/// (docs/tehl-point.md "The thermal switch"; 181 s with another solve on the machine).
+#[test]
+#[ignore = "slow tier: scripts/test.sh --slow"]
+fn the_thermal_switch_lets_fast_hot_films_settle() {
+    let draws = point_draws(3, 166);
+    let mut s = solver(129);
+    for k in [147, 165] {
+        let c = &draws[k];
+        let iso = solve(&mut s, c, Temperature::Isothermal);
+        let f = solve(&mut s, c, Temperature::Thermal);
+        println!(
+            "draw {k}: {} layers, {} updates, {} cycles, h_c {:.5} um (isothermal {:.5})",
+            f.nodes[2],
+            f.thermal_updates,
+            f.cycles,
+            f.h_c_m * 1e6,
+            iso.h_c_m * 1e6
+        );
+        assert!(f.residual < 2e-5, "{f:?}");
+        assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
+        assert!(f.h_c_m < iso.h_c_m, "draw {k}: {f:?} against {iso:?}");
+    }
+    let mut cfg = TehlConfig::default();
+    cfg.point.thermal_switch_ratio = cfg.point.switch_ratio;
+    let mut old = PointSolver::new(&cfg);
+    match old.solve(&draws[147], &lubricant(), Temperature::Thermal) {
+        Err(PointError::ThermalDiverged { reason, .. }) => {
+            assert_eq!(reason, "too many updates")
+        }
+        other => panic!("draw 147 at the switch 1.0: {other:?}"),
+    }
+}

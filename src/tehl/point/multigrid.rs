@@ -715,11 +715,17 @@ pub(super) enum SolveForm {
 }
 
 impl SolveForm {
-    /// The ratio ε/h² below which a node relaxes by the distributive Jacobi.
-    fn switch_ratio(self, cfg: &PointConfig) -> f64 {
-        match self {
+    /// The ratio ε/h² below which a node relaxes by the distributive Jacobi; in the
+    /// temperature iteration (`thermal`) at most `tehl.point.thermal_switch_ratio`.
+    fn switch_ratio(self, cfg: &PointConfig, thermal: bool) -> f64 {
+        let ratio = match self {
             SolveForm::RetrySwitch => cfg.retry_switch_ratio,
             _ => cfg.switch_ratio,
+        };
+        if thermal {
+            ratio.min(cfg.thermal_switch_ratio)
+        } else {
+            ratio
         }
     }
 
@@ -924,7 +930,7 @@ impl Multigrid {
         let (second, cfg) = (self.second_order, &self.cfg);
         let lv = &mut self.levels[l];
         let form = self.form;
-        lv.classify(second, form.switch_ratio(cfg));
+        lv.classify(second, form.switch_ratio(cfg, ph.thermal));
         let scale = self.relax_scale;
         lv.gauss_seidel_lines(second, scale * form.line_factor(cfg));
         lv.film(ph);
@@ -1404,6 +1410,28 @@ fn coefficients(lv: &mut Level, col: &mut Column, lub: &Lubricant, ph: &Physics,
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The temperature iteration's switch is the smaller of `thermal_switch_ratio` and the
+    /// form's: the direct form's 1.0 falls to 0.3, the retry's second form keeps a smaller
+    /// one of its own, and the isothermal solve keeps the form's.
+    #[test]
+    fn the_thermal_switch_caps_the_forms_switch() {
+        let mut cfg = PointConfig::default();
+        assert_eq!(
+            SolveForm::Direct.switch_ratio(&cfg, false),
+            cfg.switch_ratio
+        );
+        assert_eq!(SolveForm::Direct.switch_ratio(&cfg, true), 0.3);
+        assert_eq!(SolveForm::RetrySwitch.switch_ratio(&cfg, true), 0.3);
+        cfg.retry_switch_ratio = 0.2;
+        assert_eq!(SolveForm::RetrySwitch.switch_ratio(&cfg, true), 0.2);
+        assert_eq!(SolveForm::RetrySwitch.switch_ratio(&cfg, false), 0.2);
+        cfg.thermal_switch_ratio = 5.0;
+        assert_eq!(
+            SolveForm::RetryH00.switch_ratio(&cfg, true),
+            cfg.switch_ratio
+        );
+    }
 
     /// A residual held flat over the updates of a temperature iteration, four cycles per
     /// update (`tehl.point.thermal_cycles`): the window cleared at every update never fills
