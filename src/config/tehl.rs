@@ -453,7 +453,9 @@ pub struct PointConfig {
     /// V-cycles after each temperature update, at most, before the next update unless the
     /// residual is already below `tolerance` (default 4).
     pub thermal_cycles: usize,
-    /// Temperature updates at most (default 100; the thermal chart's M 500, L 20 cell takes 47).
+    /// Temperature updates at most (default 200, as the line solver's; the thermal chart's
+    /// M 500, L 20 cell takes 47, seed 3's draw 185 of issue 34 about 160 on 21 layers, its
+    /// change falling about 0.95 per update from 200 K; docs/tehl-point.md "The thermal switch").
     /// The temperature iteration's V-cycles, counted from its start (not the isothermal
     /// solve's), are at most `max_cycles` + this × `thermal_cycles`.
     pub max_thermal_updates: usize,
@@ -524,7 +526,7 @@ impl Default for PointConfig {
             tolerance: 2.0e-5,
             tolerance_load: 5.0e-7,
             thermal_cycles: 4,
-            max_thermal_updates: 100,
+            max_thermal_updates: 200,
             tolerance_t_k: 0.01,
             anderson_depth: 0,
             thermal_forcing_k: 0.5,

@@ -468,7 +468,7 @@ fn held_pressures_and_swinging_changes_reach_the_film() {
 /// 2.46 GPa) and 165 (F 1550.9 N, R_x 7.76 mm, R_y/R_x 7.03, u_e 12.12 m/s, SRR 0.47,
 /// 2.25 GPa): with the switch at `switch_ratio` (1.0) in the temperature iteration the
 /// distributive relaxation's residual fell 0.99 per cycle, the temperatures followed it, and
-/// both ran out of updates (0.15 K and 0.018 K, the tolerance 0.01 K); at
+/// both ran out of their 100 updates (0.15 K and 0.018 K, the tolerance 0.01 K); at
 /// `thermal_switch_ratio` (0.3) both converge, each film thinner than its isothermal one
 /// (docs/tehl-point.md "The thermal switch"; 181 s with another solve on the machine).
 #[test]
@@ -494,6 +494,7 @@ fn the_thermal_switch_lets_fast_hot_films_settle() {
     }
     let mut cfg = TehlConfig::default();
     cfg.point.thermal_switch_ratio = cfg.point.switch_ratio;
+    cfg.point.max_thermal_updates = 100;
     let mut old = PointSolver::new(&cfg);
     match old.solve(&draws[147], &lubricant(), Temperature::Thermal) {
         Err(PointError::ThermalDiverged { reason, .. }) => {
