@@ -427,7 +427,10 @@ pub struct PointConfig {
     /// zone left a residual that travelled downstream by a tenth of a column per cycle and
     /// fell 0.99 per cycle, and the temperatures followed it; with 0.3 it falls about 0.93
     /// per cycle, with 0.1 about 0.8, but 0.1 from the first update on lets a change of
-    /// 300 K blow the pressures up (docs/tehl-point.md "The thermal switch").
+    /// 300 K blow the pressures up. A thermal solve that fails under it is repeated with the
+    /// switch at `switch_ratio` throughout (seed 3's draw 83 converges so, its pressures left
+    /// at 1e-3 under 0.3; docs/tehl-point.md "The thermal switch"); at `switch_ratio` or
+    /// above: one solve, the switch unchanged.
     pub thermal_switch_ratio: f64,
     /// The factor on the coarse grids' correction of the rigid-body gap H00 in the retry's
     /// third form, when its first two fail, 0.1–1 (default 0.6, dimensionless; 1: the

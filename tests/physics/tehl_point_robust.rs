@@ -469,8 +469,9 @@ fn held_pressures_and_swinging_changes_reach_the_film() {
 /// 2.25 GPa): with the switch at `switch_ratio` (1.0) in the temperature iteration the
 /// distributive relaxation's residual fell 0.99 per cycle, the temperatures followed it, and
 /// both ran out of their 100 updates (0.15 K and 0.018 K, the tolerance 0.01 K); at
-/// `thermal_switch_ratio` (0.3) both converge, each film thinner than its isothermal one
-/// (docs/tehl-point.md "The thermal switch"; 181 s with another solve on the machine).
+/// `thermal_switch_ratio` (0.3) both converge, each film thinner than its isothermal one.
+/// Draw 83 fails under the thermal switch and converges when the solve is repeated without it
+/// (docs/tehl-point.md "The thermal switch"; about 7 min with another solve on the machine).
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]
 fn the_thermal_switch_lets_fast_hot_films_settle() {
@@ -491,7 +492,16 @@ fn the_thermal_switch_lets_fast_hot_films_settle() {
         assert!(f.residual < 2e-5, "{f:?}");
         assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
         assert!(f.h_c_m < iso.h_c_m, "draw {k}: {f:?} against {iso:?}");
+        assert_eq!(f.thermal_switch_ratio, 0.3, "{f:?}");
     }
+    // draw 83 (F 604.2 N, u_e 5.85 m/s, SRR 0.35, 2.40 GPa): its pressures stay at 1e-3 under
+    // the thermal switch, and the solve repeated at `switch_ratio` converges
+    let f = solve(&mut s, &draws[83], Temperature::Thermal);
+    assert_eq!(f.thermal_switch_ratio, 1.0, "{f:?}");
+    assert!(
+        f.residual < 2e-5 && f.heat.imbalance().abs() < 0.01,
+        "{f:?}"
+    );
     let mut cfg = TehlConfig::default();
     cfg.point.thermal_switch_ratio = cfg.point.switch_ratio;
     cfg.point.max_thermal_updates = 100;

@@ -193,6 +193,10 @@ pub struct PointSolution {
     /// The direct solve was stopped in a period-2 cycle of the central film
     /// (`point/alternation.rs`), and the retry began with its third form.
     pub direct_alternated: bool,
+    /// The switch between the two relaxations the temperature iteration used at most
+    /// (`tehl.point.thermal_switch_ratio`; `switch_ratio` when the thermal switch failed and
+    /// the solve was repeated without it, [`PointSolver::solve`]).
+    pub thermal_switch_ratio: f64,
     /// The factor on the relaxation factors at the end (1: as configured).
     pub relaxation: f64,
     /// Domain [X_in, X_out, Y_e] in semi-axes a_x (Y ∈ [−Y_e, Y_e]).
@@ -287,6 +291,11 @@ pub struct PointSolver {
     finer: Option<Box<PointSolver>>,
     /// Whether the last solve's fields and history are the finer film's.
     on_finer: bool,
+    /// The solver a thermal solve that failed under `tehl.point.thermal_switch_ratio` is
+    /// repeated by, the switch at `switch_ratio` (built at its first use).
+    unswitched: Option<Box<PointSolver>>,
+    /// Whether the last solve's fields and history are the unswitched solver's.
+    on_unswitched: bool,
 }
 
 impl PointSolver {
@@ -321,6 +330,8 @@ impl PointSolver {
             station_at: [0; 2],
             finer: None,
             on_finer: false,
+            unswitched: None,
+            on_unswitched: false,
             ph: blank_physics(),
             ph_warm: blank_physics(),
             contact: PointContact {
@@ -345,9 +356,23 @@ impl PointSolver {
     /// The convergence history of the last solve: one record per V-cycle (the FMG start's
     /// on each level, then the finest grid's).
     pub fn history(&self) -> &[CycleRecord] {
-        match (&self.finer, self.on_finer) {
-            (Some(f), true) => f.history(),
-            _ => &self.mg.history,
+        match self.nested() {
+            Some(f) => f.history(),
+            None => &self.mg.history,
+        }
+    }
+
+    /// The nested solver whose fields and history are the last solve's, if any.
+    fn nested(&self) -> Option<&PointSolver> {
+        match (
+            &self.unswitched,
+            self.on_unswitched,
+            &self.finer,
+            self.on_finer,
+        ) {
+            (Some(u), true, _, _) => Some(u),
+            (_, _, Some(f), true) => Some(f),
+            _ => None,
         }
     }
 
@@ -363,6 +388,25 @@ impl PointSolver {
     /// finer film: a fold of the discrete station, not of the energy balance,
     /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
     pub fn solve(
+        &mut self,
+        c: &PointContact,
+        lub: &Lubricant,
+        temperature: Temperature,
+    ) -> Result<PointSolution, PointError> {
+        self.on_unswitched = false;
+        match self.solve_switched(c, lub, temperature) {
+            Err(PointError::ThermalDiverged { .. })
+                if self.cfg.point.thermal_switch_ratio < self.cfg.point.switch_ratio =>
+            {
+                self.solve_unswitched(c, lub, temperature)
+            }
+            other => other,
+        }
+    }
+
+    /// [`PointSolver::solve`] with the switch at `tehl.point.thermal_switch_ratio` in the
+    /// temperature iteration: the direct solve, then the finer film.
+    fn solve_switched(
         &mut self,
         c: &PointContact,
         lub: &Lubricant,
@@ -385,6 +429,27 @@ impl PointSolver {
             }
             other => other,
         }
+    }
+
+    /// [`PointSolver::solve`] with the switch at `switch_ratio` in the temperature iteration
+    /// too, its finer film as well (the solver built at the first use): the lower switch
+    /// converges the pressures of hot, fast films whose distributive relaxation crawls, and
+    /// leaves a few others unconverged that converge at `switch_ratio` (docs/tehl-point.md
+    /// "The thermal switch": seed 3's draw 83).
+    fn solve_unswitched(
+        &mut self,
+        c: &PointContact,
+        lub: &Lubricant,
+        temperature: Temperature,
+    ) -> Result<PointSolution, PointError> {
+        let mut cfg = self.cfg.clone();
+        cfg.point.thermal_switch_ratio = cfg.point.switch_ratio;
+        let unswitched = self
+            .unswitched
+            .get_or_insert_with(|| Box::new(PointSolver::new(&cfg)));
+        let outcome = unswitched.solve(c, lub, temperature);
+        self.on_unswitched = outcome.is_ok();
+        outcome
     }
 
     /// [`PointSolver::solve`] on `layers` layers (the solver built at the first use).
@@ -1131,6 +1196,7 @@ impl PointSolver {
             retried: self.mg.form.is_retry(),
             retried_with: self.mg.form.describe(),
             direct_alternated: self.alternated,
+            thermal_switch_ratio: self.cfg.point.thermal_switch_ratio,
             relaxation: self.mg.relax_scale,
             domain_semi_axes: [ph.x0, ph.x0 + ph.lx, -ph.y0],
             outside_load_fraction: ph.outside,
@@ -1172,7 +1238,7 @@ impl PointSolver {
 
     /// Copies of the last solve's fields in SI units (allocates).
     pub fn profiles(&self) -> PointProfiles {
-        if let (Some(f), true) = (&self.finer, self.on_finer) {
+        if let Some(f) = self.nested() {
             return f.profiles();
         }
         let (ph, nz) = (self.ph, self.nz);
