@@ -471,7 +471,7 @@ fn held_pressures_and_swinging_changes_reach_the_film() {
 /// both ran out of their 100 updates (0.15 K and 0.018 K, the tolerance 0.01 K); at
 /// `thermal_switch_ratio` (0.3) both converge, each film thinner than its isothermal one.
 /// Draw 83 fails under the thermal switch and converges when the solve is repeated without it
-/// (docs/tehl-point.md "The thermal switch"; about 7 min with another solve on the machine).
+/// (docs/tehl-point.md "The thermal switch"; 500 s with two other solves on the machine).
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]
 fn the_thermal_switch_lets_fast_hot_films_settle() {

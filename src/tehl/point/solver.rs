@@ -298,6 +298,18 @@ pub struct PointSolver {
     on_unswitched: bool,
 }
 
+/// Solve `c` by the nested solver in `slot`, built with `cfg` at its first use.
+fn solve_nested(
+    slot: &mut Option<Box<PointSolver>>,
+    cfg: &TehlConfig,
+    c: &PointContact,
+    lub: &Lubricant,
+    temperature: Temperature,
+) -> Result<PointSolution, PointError> {
+    slot.get_or_insert_with(|| Box::new(PointSolver::new(cfg)))
+        .solve(c, lub, temperature)
+}
+
 impl PointSolver {
     /// A solver for the grid of `settings.point` and the thermal settings of `settings`
     /// (validated by the sweep file).
@@ -444,10 +456,7 @@ impl PointSolver {
     ) -> Result<PointSolution, PointError> {
         let mut cfg = self.cfg.clone();
         cfg.point.thermal_switch_ratio = cfg.point.switch_ratio;
-        let unswitched = self
-            .unswitched
-            .get_or_insert_with(|| Box::new(PointSolver::new(&cfg)));
-        let outcome = unswitched.solve(c, lub, temperature);
+        let outcome = solve_nested(&mut self.unswitched, &cfg, c, lub, temperature);
         self.on_unswitched = outcome.is_ok();
         outcome
     }
@@ -465,10 +474,7 @@ impl PointSolver {
             fallback_film_layers: 0,
             ..self.cfg.clone()
         };
-        let finer = self
-            .finer
-            .get_or_insert_with(|| Box::new(PointSolver::new(&cfg)));
-        let outcome = finer.solve(c, lub, temperature);
+        let outcome = solve_nested(&mut self.finer, &cfg, c, lub, temperature);
         self.on_finer = outcome.is_ok();
         outcome
     }
