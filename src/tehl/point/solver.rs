@@ -398,7 +398,10 @@ impl PointSolver {
     /// (`ran_out_of_updates`), is repeated on
     /// `tehl.fallback_film_layers` layers (the line solver's
     /// finer film: a fold of the discrete station, not of the energy balance,
-    /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are.
+    /// `film/station.rs`), whose fields [`PointSolver::profiles`] and history then are; a
+    /// thermal solve that still diverges, run with the switch at
+    /// `tehl.point.thermal_switch_ratio` in its temperature iteration, is repeated with the
+    /// switch at `switch_ratio` (`solve_unswitched`, finer film included).
     pub fn solve(
         &mut self,
         c: &PointContact,
