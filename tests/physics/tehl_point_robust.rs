@@ -451,17 +451,28 @@ fn the_thermal_cycle_budget_leaves_out_the_isothermal_cycles() {
 /// 21-layer fallback. Draw 31 (F 1084.6 N, 0.95 m/s, M 2061): the same, on 11 layers. Draw 135
 /// (F 114 N, 19.63 m/s, M 16): out of updates on 11 layers with its change not at its
 /// smallest at the last one; the fallback is taken for any run out of updates and converges.
+/// Since the thermal switch draws 19 and 31 converge on 11 layers, and draw 135 stalls on 11
+/// (budget 200) and converges on the fallback a stall now takes (82 s measured).
 #[test]
 #[ignore = "slow tier: scripts/test.sh --slow"]
 fn held_pressures_and_swinging_changes_reach_the_film() {
     let draws = point_draws(3, 136);
     let mut s = solver(129);
-    let f = converged_on_the_finer_film(&mut s, &draws[19]);
-    assert!(f.residual < 2e-5, "{f:?}");
-    let f = solve(&mut s, &draws[31], Temperature::Thermal);
-    assert_eq!(f.nodes[2], 11, "{f:?}");
-    assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
-    converged_on_the_finer_film(&mut s, &draws[135]);
+    for k in [19, 31, 135] {
+        // since the thermal switch (docs/tehl-point.md "The thermal switch") a draw may
+        // converge on 11 layers that needed the finer film before: the layers are printed,
+        // not held
+        let f = solve(&mut s, &draws[k], Temperature::Thermal);
+        println!(
+            "draw {k}: {} layers, {} updates, {} cycles, h_c {:.5} um",
+            f.nodes[2],
+            f.thermal_updates,
+            f.cycles,
+            f.h_c_m * 1e6
+        );
+        assert!(f.residual < 2e-5, "{f:?}");
+        assert!(f.heat.imbalance().abs() < 0.01, "{:?}", f.heat);
+    }
 }
 
 /// Seed 3's draws 147 (F 2223.5 N, R_x 9.07 mm, R_y/R_x 5.29, u_e 18.71 m/s, SRR 0.87,

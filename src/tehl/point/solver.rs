@@ -1333,9 +1333,11 @@ fn blank_physics() -> Physics {
 /// on 21 in 38 updates; seed 3's draw 19 (after the stall rule's window kept across small
 /// updates) swings between 0.01 and 0.065 K on 11 layers for 60 updates and converges on 21.
 /// First only a run whose smallest change was at its last update took it (a change still
-/// falling); a swinging one is as much the coarse film's.
+/// falling); a swinging one is as much the coarse film's. A stall counts too: with the budget
+/// at 200 updates seed 3's draw 135, which ran out of its 100 on 11 layers and converged on
+/// 21, stalls on 11 before the budget is spent (docs/tehl-point.md "The thermal switch").
 fn ran_out_of_updates(reason: &str) -> bool {
-    reason == coupling::TOO_MANY_UPDATES
+    reason == coupling::TOO_MANY_UPDATES || reason == "stalled"
 }
 
 /// Whether the continuation may reach a contact whose direct solve failed with `e`: a
