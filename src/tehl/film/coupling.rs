@@ -109,6 +109,10 @@ pub(in crate::tehl) const MIN_RELAXATION: f64 = 0.1;
 /// converging (the solvers' `ThermalDiverged` errors).
 pub const TOO_MANY_UPDATES: &str = "too many updates";
 
+/// The reason of a temperature iteration that stopped making progress at its least damping
+/// (the solvers' `ThermalDiverged` errors).
+pub const STALLED: &str = "stalled";
+
 pub const RISING_UPDATES: usize = 5;
 
 /// The limits of one outer iteration.
@@ -499,7 +503,7 @@ fn check_progress<F: CoupledFilm>(
         }
         if hist.stalled(prm.stall_updates) {
             let p = hist.progress(change, hottest);
-            return Ok(Verdict::Damp(film.diverged(&p, "stalled")));
+            return Ok(Verdict::Damp(film.diverged(&p, STALLED)));
         }
         return Ok(Verdict::Continue);
     }

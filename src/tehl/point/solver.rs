@@ -1337,7 +1337,7 @@ fn blank_physics() -> Physics {
 /// at 200 updates seed 3's draw 135, which ran out of its 100 on 11 layers and converged on
 /// 21, stalls on 11 before the budget is spent (docs/tehl-point.md "The thermal switch").
 fn ran_out_of_updates(reason: &str) -> bool {
-    reason == coupling::TOO_MANY_UPDATES || reason == "stalled"
+    reason == coupling::TOO_MANY_UPDATES || reason == coupling::STALLED
 }
 
 /// Whether the continuation may reach a contact whose direct solve failed with `e`: a
